@@ -101,7 +101,11 @@ install(DIRECTORY config launch urdf
 
 # ---------------------------------------------------------------- tests
 if(CATKIN_ENABLE_TESTING)
+  find_package(roslaunch REQUIRED)
   find_package(rostest REQUIRED)
+
+  # Every launch file parses and names only existing packages and files.
+  roslaunch_add_file_check(launch IGNORE_UNSET_ARGS)
 
   # Unit tests: gtest, no roscore.  COTTON_ROVER_SOURCE_DIR lets them find config/.
   catkin_add_gtest(test_common
@@ -135,4 +139,7 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_bad_params PRIVATE
     COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_bad_params fake_hardware)
+
+  add_rostest_gtest(test_replay_bag test/rostest/replay_bag.test test/rostest/test_replay_bag.cpp)
+  target_link_libraries(test_replay_bag ${catkin_LIBRARIES})
 endif()

@@ -30,6 +30,7 @@
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rosbag</exec_depend>
 
+  <test_depend>roslaunch</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>
   <test_depend>liburdfdom-tools</test_depend>
