@@ -43,6 +43,7 @@ generate_messages(DEPENDENCIES geometry_msgs sensor_msgs std_msgs)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_common ${PROJECT_NAME}_config ${PROJECT_NAME}_fake
+            ${PROJECT_NAME}_protocol
   CATKIN_DEPENDS diagnostic_msgs geometry_msgs message_runtime nav_msgs roscpp sensor_msgs
                  std_msgs tf2 tf2_ros
   DEPENDS EIGEN3
@@ -74,6 +75,25 @@ add_library(${PROJECT_NAME}_fake
 )
 target_link_libraries(${PROJECT_NAME}_fake ${PROJECT_NAME}_common)
 
+# protocol: framed serial protocol shared with the Arduino firmware (no std library, no heap)
+add_library(${PROJECT_NAME}_protocol
+  src/protocol/crc16.cpp
+  src/protocol/frame.cpp
+  src/protocol/messages.cpp
+)
+
+# firmware_logic: the firmware's control logic (plain C++ from firmware/common), for host tests
+# and the fake Arduinos
+add_library(${PROJECT_NAME}_firmware_logic
+  firmware/common/articulation_controller.cpp
+  firmware/common/drive_core.cpp
+  firmware/common/link_handler.cpp
+  firmware/common/manipulator_core.cpp
+  firmware/common/stepper_axis.cpp
+)
+target_include_directories(${PROJECT_NAME}_firmware_logic PUBLIC firmware/common)
+target_link_libraries(${PROJECT_NAME}_firmware_logic ${PROJECT_NAME}_protocol)
+
 # ---------------------------------------------------------------- nodes (thin ROS wrappers)
 add_executable(fake_hardware src/nodes/fake_hardware_node.cpp)
 target_link_libraries(fake_hardware ${PROJECT_NAME}_fake ${catkin_LIBRARIES})
@@ -85,6 +105,7 @@ add_dependencies(demo_drive ${PROJECT_NAME}_generate_messages_cpp)
 
 # ---------------------------------------------------------------- install
 install(TARGETS ${PROJECT_NAME}_common ${PROJECT_NAME}_config ${PROJECT_NAME}_fake
+                ${PROJECT_NAME}_firmware_logic ${PROJECT_NAME}_protocol
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
@@ -125,6 +146,18 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_configs ${PROJECT_NAME}_config ${PROJECT_NAME}_fake GTest::gtest_main)
   target_compile_definitions(test_configs PRIVATE
     COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+  catkin_add_gtest(test_protocol
+    test/unit/test_protocol_messages.cpp
+    test/unit/test_protocol_parser.cpp
+  )
+  target_link_libraries(test_protocol ${PROJECT_NAME}_protocol GTest::gtest_main)
+
+  catkin_add_gtest(test_firmware
+    test/unit/test_firmware_drive.cpp
+    test/unit/test_firmware_manipulator.cpp
+  )
+  target_link_libraries(test_firmware ${PROJECT_NAME}_firmware_logic GTest::gtest_main)
 
   # rostests: node wiring on a private roscore.
   add_rostest_gtest(test_model_tf test/rostest/model_tf.test test/rostest/test_model_tf.cpp)
