@@ -10,9 +10,11 @@ add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
   diagnostic_msgs
+  diagnostic_updater
   geometry_msgs
   message_generation
   nav_msgs
+  rosbag
   roscpp
   sensor_msgs
   std_msgs
@@ -21,6 +23,10 @@ find_package(catkin REQUIRED COMPONENTS
 )
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+# GeographicLib ships no CMake config on Debian; it has a find module here.
+list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+find_package(GeographicLib REQUIRED)
 
 add_message_files(FILES
   BollDetection.msg
@@ -42,15 +48,16 @@ generate_messages(DEPENDENCIES geometry_msgs sensor_msgs std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_common ${PROJECT_NAME}_config ${PROJECT_NAME}_fake
-            ${PROJECT_NAME}_protocol
-  CATKIN_DEPENDS diagnostic_msgs geometry_msgs message_runtime nav_msgs roscpp sensor_msgs
-                 std_msgs tf2 tf2_ros
-  DEPENDS EIGEN3
+  LIBRARIES ${PROJECT_NAME}_common ${PROJECT_NAME}_config ${PROJECT_NAME}_demo
+            ${PROJECT_NAME}_protocol ${PROJECT_NAME}_sim ${PROJECT_NAME}_localization
+            ${PROJECT_NAME}_control ${PROJECT_NAME}_hardware
+  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater geometry_msgs message_runtime nav_msgs rosbag
+                 roscpp sensor_msgs std_msgs tf2 tf2_ros
+  DEPENDS EIGEN3 GeographicLib OpenCV
 )
 
 include_directories(include ${EIGEN3_INCLUDE_DIRS})
-include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${GeographicLib_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 
 # The developer scripts (setup, test, demo) run from the source tree and are not installed.
 #catkin_lint: ignore uninstalled_script
@@ -60,6 +67,7 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 add_library(${PROJECT_NAME}_common
   src/common/articulated_kinematics.cpp
   src/common/params.cpp
+  src/common/wheel_odometry.cpp
 )
 
 # config: YAML parameter reader for tests and offline tools (yaml-cpp)
@@ -68,12 +76,26 @@ add_library(${PROJECT_NAME}_config
 )
 target_link_libraries(${PROJECT_NAME}_config ${PROJECT_NAME}_common ${YAML_CPP_LIBRARIES})
 
-# fake: topic-level stand-in for the drive controller + the foundation demo
-add_library(${PROJECT_NAME}_fake
-  src/fake/drive_demo.cpp
-  src/fake/fake_drive.cpp
+# demo: the end-to-end demo's state machine (scripts/demo)
+add_library(${PROJECT_NAME}_demo
+  src/demo/drive_demo.cpp
 )
-target_link_libraries(${PROJECT_NAME}_fake ${PROJECT_NAME}_common)
+target_link_libraries(${PROJECT_NAME}_demo ${PROJECT_NAME}_common)
+
+# sim: the field simulator (field, rover hydraulics, manipulator, sensors, stereo renderer)
+add_library(${PROJECT_NAME}_sim
+  src/sim/camera.cpp
+  src/sim/drive.cpp
+  src/sim/drive_controller.cpp
+  src/sim/field.cpp
+  src/sim/manipulator.cpp
+  src/sim/picking.cpp
+  src/sim/scenario_file.cpp
+  src/sim/sensors.cpp
+  src/sim/world.cpp
+)
+target_link_libraries(${PROJECT_NAME}_sim ${PROJECT_NAME}_config ${OpenCV_LIBS}
+  ${GeographicLib_LIBRARIES})
 
 # protocol: framed serial protocol shared with the Arduino firmware (no std library, no heap)
 add_library(${PROJECT_NAME}_protocol
@@ -94,23 +116,80 @@ add_library(${PROJECT_NAME}_firmware_logic
 target_include_directories(${PROJECT_NAME}_firmware_logic PUBLIC firmware/common)
 target_link_libraries(${PROJECT_NAME}_firmware_logic ${PROJECT_NAME}_protocol)
 
+# hardware: host side of the serial links (ports, ptys, link state, bridges' cores) and the
+# fake Arduinos (the firmware's own logic behind a pty)
+add_library(${PROJECT_NAME}_hardware
+  src/hardware/drive_link.cpp
+  src/hardware/emulators.cpp
+  src/hardware/link.cpp
+  src/hardware/manipulator_link.cpp
+  src/hardware/pty_pair.cpp
+  src/hardware/serial_port.cpp
+)
+target_link_libraries(${PROJECT_NAME}_hardware ${PROJECT_NAME}_firmware_logic)
+
+# hardware_sim: the fake Arduinos attached to the simulator's actuators and sensors
+add_library(${PROJECT_NAME}_hardware_sim
+  src/hardware/sim_coupling.cpp
+)
+target_link_libraries(${PROJECT_NAME}_hardware_sim ${PROJECT_NAME}_hardware ${PROJECT_NAME}_sim)
+
+# localization: 15-state EKF, dual filter (odom + map), navsat transform, parameter filter
+add_library(${PROJECT_NAME}_localization
+  src/localization/dual_filter.cpp
+  src/localization/ekf.cpp
+  src/localization/navsat_transform.cpp
+  src/localization/parameter_filter.cpp
+  src/localization/replay.cpp
+  src/localization/sensors.cpp
+  src/localization/state.cpp
+)
+target_link_libraries(${PROJECT_NAME}_localization ${PROJECT_NAME}_common
+  ${GeographicLib_LIBRARIES})
+
+# control: paths, modified pure pursuit, speed PID, creep, the navigator state machine
+add_library(${PROJECT_NAME}_control
+  src/control/field_path.cpp
+  src/control/navigator.cpp
+  src/control/path.cpp
+  src/control/pure_pursuit.cpp
+  src/control/speed_pid.cpp
+)
+target_link_libraries(${PROJECT_NAME}_control ${PROJECT_NAME}_common)
+
+# ---------------------------------------------------------------- tools (no roscore)
+# scripts/evaluate localization: the localisation cores over a bag, as fast as they go
+add_executable(evaluate_localization src/tools/evaluate_localization.cpp)
+target_link_libraries(evaluate_localization ${PROJECT_NAME}_localization ${PROJECT_NAME}_config
+  ${catkin_LIBRARIES})
+
 # ---------------------------------------------------------------- nodes (thin ROS wrappers)
-add_executable(fake_hardware src/nodes/fake_hardware_node.cpp)
-target_link_libraries(fake_hardware ${PROJECT_NAME}_fake ${catkin_LIBRARIES})
-add_dependencies(fake_hardware ${PROJECT_NAME}_generate_messages_cpp)
+add_executable(field_sim src/nodes/field_sim_node.cpp)
+target_link_libraries(field_sim ${PROJECT_NAME}_sim ${catkin_LIBRARIES})
+add_dependencies(field_sim ${PROJECT_NAME}_generate_messages_cpp)
+
+add_executable(wheel_odometry src/nodes/wheel_odometry_node.cpp)
+target_link_libraries(wheel_odometry ${PROJECT_NAME}_common ${catkin_LIBRARIES})
+add_dependencies(wheel_odometry ${PROJECT_NAME}_generate_messages_cpp)
+
+# Benchmark: simulated-to-wall-clock ratio (printed; run by scripts/benchmark)
+add_executable(benchmark_sim test/benchmark/benchmark_sim.cpp)
+target_link_libraries(benchmark_sim ${PROJECT_NAME}_sim)
 
 add_executable(demo_drive src/nodes/demo_drive_node.cpp)
-target_link_libraries(demo_drive ${PROJECT_NAME}_fake ${catkin_LIBRARIES})
+target_link_libraries(demo_drive ${PROJECT_NAME}_demo ${catkin_LIBRARIES})
 add_dependencies(demo_drive ${PROJECT_NAME}_generate_messages_cpp)
 
 # ---------------------------------------------------------------- install
-install(TARGETS ${PROJECT_NAME}_common ${PROJECT_NAME}_config ${PROJECT_NAME}_fake
-                ${PROJECT_NAME}_firmware_logic ${PROJECT_NAME}_protocol
+install(TARGETS ${PROJECT_NAME}_common ${PROJECT_NAME}_config ${PROJECT_NAME}_control
+                ${PROJECT_NAME}_demo ${PROJECT_NAME}_firmware_logic ${PROJECT_NAME}_hardware
+                ${PROJECT_NAME}_hardware_sim ${PROJECT_NAME}_localization ${PROJECT_NAME}_protocol
+                ${PROJECT_NAME}_sim
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
 )
-install(TARGETS demo_drive fake_hardware
+install(TARGETS benchmark_sim demo_drive evaluate_localization field_sim wheel_odometry
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 install(DIRECTORY include/${PROJECT_NAME}/
@@ -132,20 +211,38 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_common
     test/unit/test_articulated_kinematics.cpp
     test/unit/test_params.cpp
+    test/unit/test_wheel_odometry.cpp
   )
   target_link_libraries(test_common ${PROJECT_NAME}_common GTest::gtest_main)
 
-  catkin_add_gtest(test_fake
-    test/unit/test_fake_drive.cpp
+  catkin_add_gtest(test_demo
+    test/unit/test_drive_demo.cpp
   )
-  target_link_libraries(test_fake ${PROJECT_NAME}_fake GTest::gtest_main)
+  target_link_libraries(test_demo ${PROJECT_NAME}_demo ${PROJECT_NAME}_sim GTest::gtest_main)
+  target_compile_definitions(test_demo PRIVATE COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
   catkin_add_gtest(test_configs
     test/unit/test_configs.cpp
   )
-  target_link_libraries(test_configs ${PROJECT_NAME}_config ${PROJECT_NAME}_fake GTest::gtest_main)
+  target_link_libraries(test_configs ${PROJECT_NAME}_config ${PROJECT_NAME}_control
+    ${PROJECT_NAME}_demo ${PROJECT_NAME}_localization ${PROJECT_NAME}_sim GTest::gtest_main)
   target_compile_definitions(test_configs PRIVATE
     COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+  catkin_add_gtest(test_sim
+    test/unit/test_sim_camera.cpp
+    test/unit/test_sim_determinism.cpp
+    test/unit/test_sim_drive.cpp
+    test/unit/test_sim_drive_controller.cpp
+    test/unit/test_sim_encoders.cpp
+    test/unit/test_sim_manipulator.cpp
+    test/unit/test_sim_pick.cpp
+    test/unit/test_sim_scenarios.cpp
+    test/unit/test_sim_sensors.cpp
+  )
+  target_link_libraries(test_sim ${PROJECT_NAME}_sim GTest::gtest_main)
+  target_compile_definitions(test_sim PRIVATE
+    COTTON_ROVER_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/config/scenarios")
 
   catkin_add_gtest(test_protocol
     test/unit/test_protocol_messages.cpp
@@ -159,19 +256,63 @@ if(CATKIN_ENABLE_TESTING)
   )
   target_link_libraries(test_firmware ${PROJECT_NAME}_firmware_logic GTest::gtest_main)
 
+  catkin_add_gtest(test_hardware
+    test/unit/test_hardware_drive.cpp
+    test/unit/test_hardware_link.cpp
+    test/unit/test_hardware_manipulator.cpp
+    test/unit/test_hardware_serial.cpp
+  )
+  target_link_libraries(test_hardware ${PROJECT_NAME}_hardware GTest::gtest_main)
+
+  catkin_add_gtest(test_hardware_sim
+    test/unit/test_hardware_sim.cpp
+  )
+  target_link_libraries(test_hardware_sim ${PROJECT_NAME}_hardware_sim GTest::gtest_main)
+  target_compile_definitions(test_hardware_sim PRIVATE
+    COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+  catkin_add_gtest(test_localization
+    test/unit/test_localization_dual.cpp
+    test/unit/test_localization_ekf.cpp
+    test/unit/test_localization_navsat.cpp
+  )
+  target_link_libraries(test_localization ${PROJECT_NAME}_localization ${PROJECT_NAME}_config
+    GTest::gtest_main)
+  target_compile_definitions(test_localization PRIVATE
+    COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+  # The Jackal bag against robot_localization's expected final position (rosbag API, no roscore).
+  catkin_add_gtest(test_localization_jackal
+    test/unit/test_localization_jackal.cpp
+  )
+  target_link_libraries(test_localization_jackal ${PROJECT_NAME}_localization
+    ${PROJECT_NAME}_config ${catkin_LIBRARIES} GTest::gtest_main)
+  target_compile_definitions(test_localization_jackal PRIVATE
+    COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+  catkin_add_gtest(test_control
+    test/unit/test_control_navigator.cpp
+    test/unit/test_control_path.cpp
+    test/unit/test_control_pursuit.cpp
+    test/unit/test_control_speed.cpp
+  )
+  target_link_libraries(test_control ${PROJECT_NAME}_control GTest::gtest_main)
+  target_compile_definitions(test_control PRIVATE
+    COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
   # rostests: node wiring on a private roscore.
   add_rostest_gtest(test_model_tf test/rostest/model_tf.test test/rostest/test_model_tf.cpp)
   target_link_libraries(test_model_tf ${catkin_LIBRARIES})
 
   add_rostest_gtest(test_sim_wiring test/rostest/sim_wiring.test test/rostest/test_sim_wiring.cpp)
   target_link_libraries(test_sim_wiring ${catkin_LIBRARIES})
-  add_dependencies(test_sim_wiring ${PROJECT_NAME}_generate_messages_cpp fake_hardware)
+  add_dependencies(test_sim_wiring ${PROJECT_NAME}_generate_messages_cpp field_sim wheel_odometry)
 
   add_rostest_gtest(test_bad_params test/rostest/bad_params.test test/rostest/test_bad_params.cpp)
   target_link_libraries(test_bad_params ${catkin_LIBRARIES})
   target_compile_definitions(test_bad_params PRIVATE
     COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(test_bad_params fake_hardware)
+  add_dependencies(test_bad_params field_sim)
 
   add_rostest_gtest(test_replay_bag test/rostest/replay_bag.test test/rostest/test_replay_bag.cpp)
   target_link_libraries(test_replay_bag ${catkin_LIBRARIES})

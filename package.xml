@@ -22,13 +22,16 @@
   <depend>sensor_msgs</depend>
   <depend>nav_msgs</depend>
   <depend>diagnostic_msgs</depend>
+  <depend>diagnostic_updater</depend>
+  <depend>rosbag</depend>
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
   <depend>eigen</depend>
+  <depend>geographiclib</depend>
+  <depend>libopencv-dev</depend>
   <depend>yaml-cpp</depend>
 
   <exec_depend>robot_state_publisher</exec_depend>
-  <exec_depend>rosbag</exec_depend>
 
   <test_depend>roslaunch</test_depend>
   <test_depend>rostest</test_depend>

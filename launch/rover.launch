@@ -11,6 +11,8 @@
     <arg name="rviz" value="$(arg rviz)"/>
   </include>
 
+  <include file="$(find cotton_rover)/launch/include/drive_odometry.launch"/>
+
   <group ns="hardware">
     <param name="drive_port" value="$(arg drive_port)"/>
     <param name="manipulator_port" value="$(arg manipulator_port)"/>

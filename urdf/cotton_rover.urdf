@@ -146,15 +146,17 @@
     <origin xyz="0 -0.06 0" rpy="-1.5707963267948966 0 -1.5707963267948966"/>
   </joint>
 
-  <!-- Cartesian manipulator at the front, 0.27 m ground clearance.  manipulator_link is the
-       home corner: the horizontal axis moves the carriage to the left (+y) over 0.60 m from
-       the rover's right, the vertical axis moves the end-effector up over 1.90 m. -->
+  <!-- Cartesian manipulator at the front, 0.27 m ground clearance (pulley: 20 teeth on the 3 mm
+       belt = 60 mm/rev = 6666.7 steps/m).  manipulator_link is the nozzle at home: under the
+       camera's x, 0.27 m above the ground, 0.30 m left of the centre line.  The horizontal axis
+       moves the carriage across the row to the right (-y) over 0.60 m, the vertical axis moves
+       the end-effector up over 1.90 m: nozzle = (0.54, 0.30 - h, 0.27 + v) in base_link. -->
   <link name="manipulator_link">
-    <visual><origin xyz="0 0.30 0.95" rpy="0 0 0"/><geometry><box size="0.05 0.70 0.05"/></geometry><material name="grey"/></visual>
+    <visual><origin xyz="0 -0.30 0.95" rpy="0 0 0"/><geometry><box size="0.05 0.70 0.05"/></geometry><material name="grey"/></visual>
   </link>
   <joint name="manipulator_joint" type="fixed">
     <parent link="base_link"/><child link="manipulator_link"/>
-    <origin xyz="0.54 -0.30 0.27" rpy="0 0 0"/>
+    <origin xyz="0.54 0.30 0.27" rpy="0 0 0"/>
   </joint>
   <link name="manipulator_carriage">
     <visual><origin xyz="0 0 0.95" rpy="0 0 0"/><geometry><box size="0.05 0.05 1.95"/></geometry><material name="grey"/></visual>
@@ -162,7 +164,7 @@
   </link>
   <joint name="manipulator_horizontal_joint" type="prismatic">
     <parent link="manipulator_link"/><child link="manipulator_carriage"/>
-    <origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 1 0"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 -1 0"/>
     <limit lower="0.0" upper="0.60" effort="200" velocity="1.5"/>
   </joint>
   <link name="end_effector_link">

@@ -3,6 +3,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cctype>
 #include <functional>
 #include <sstream>
 #include <stdexcept>
@@ -29,13 +31,19 @@ YamlParamReader YamlParamReader::fromString(const std::string& text) {
 }
 
 bool YamlParamReader::find(const std::string& key, YAML::Node& out) const {
-  YAML::Node node = YAML::Clone(*root_);
+  const YAML::Node& root = *root_;
+  YAML::Node node;
+  node.reset(root);
   std::stringstream parts(key);
   std::string part;
   while (std::getline(parts, part, '/')) {
     if (part.empty()) continue;
-    if (!node.IsMap()) return false;
-    YAML::Node child = node[part];
+    const YAML::Node cur = node;
+    bool index = !part.empty() && std::all_of(part.begin(), part.end(), ::isdigit);
+    if (!cur.IsMap() && !(cur.IsSequence() && index)) return false;
+    if (cur.IsSequence() && std::stoul(part) >= cur.size()) return false;
+    // Copy-construct (never assign or reset from a missing key: yaml-cpp throws on that).
+    const YAML::Node child = cur.IsMap() ? cur[part] : cur[std::stoul(part)];
     if (!child.IsDefined() || child.IsNull()) return false;
     node.reset(child);
   }
@@ -102,19 +110,27 @@ bool YamlParamReader::getNumberList(const std::string& key, std::vector<double>&
   return true;
 }
 
+int YamlParamReader::listSize(const std::string& key) const {
+  YAML::Node n;
+  if (!find(key, n) || !n.IsSequence()) return 0;
+  return static_cast<int>(n.size());
+}
+
 std::vector<std::string> YamlParamReader::keys() const {
   std::vector<std::string> out;
-  std::function<void(const YAML::Node&, const std::string&)> walk =
-      [&](const YAML::Node& node, const std::string& prefix) {
-        if (node.IsMap()) {
-          for (const auto& kv : node) {
-            const std::string name = kv.first.as<std::string>();
-            walk(kv.second, prefix.empty() ? name : prefix + "/" + name);
-          }
-        } else {
-          out.push_back(prefix);
-        }
-      };
+  std::function<void(const YAML::Node&, const std::string&)> walk = [&](const YAML::Node& node,
+                                                                        const std::string& prefix) {
+    if (node.IsMap()) {
+      for (const auto& kv : node) {
+        const std::string name = kv.first.as<std::string>();
+        walk(kv.second, prefix.empty() ? name : prefix + "/" + name);
+      }
+    } else if (node.IsSequence() && node.size() > 0 && !node[0].IsScalar()) {
+      for (size_t i = 0; i < node.size(); ++i) walk(node[i], prefix + "/" + std::to_string(i));
+    } else {
+      out.push_back(prefix);
+    }
+  };
   walk(*root_, "");
   return out;
 }

@@ -1,6 +1,6 @@
-// demo_drive: the foundation's end-to-end demo on the fake hardware.  Drives straight, holds an
+// demo_drive: the end-to-end demo on the simulated rover.  Drives straight, holds an
 // articulation on a circle, goes silent to trip the watchdog, prints a summary and exits
-// (0 = pass).  The core logic is cotton_rover::fake::DriveDemo.
+// (0 = pass).  The core logic is cotton_rover::demo::DriveDemo.
 #include <ros/ros.h>
 
 #include <cstdio>
@@ -16,9 +16,9 @@ int main(int argc, char** argv) {
   ros::NodeHandle nh;
   ros::NodeHandle pnh("~");
 
-  cotton_rover::fake::DriveDemoParams params;
+  cotton_rover::demo::DriveDemoParams params;
   if (!cotton_rover::nodes::loadParamsOrComplain(pnh, params)) return 1;
-  cotton_rover::fake::DriveDemo demo(params);
+  cotton_rover::demo::DriveDemo demo(params);
 
   DriveStatus::ConstPtr status;
   nav_msgs::Odometry::ConstPtr truth;
@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
 
   ros::Rate rate(50.0);
   const ros::Time start = ros::Time::now();
-  while (ros::ok() && demo.phase() != cotton_rover::fake::DriveDemo::Phase::Done) {
+  while (ros::ok() && demo.phase() != cotton_rover::demo::DriveDemo::Phase::Done) {
     ros::spinOnce();
     if (!status || !truth) {
       if ((ros::Time::now() - start).toSec() > 20.0) {

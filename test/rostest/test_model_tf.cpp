@@ -33,7 +33,7 @@ TEST(ModelTf, SensorOffsetsFromThePaper) {
   expectOffset("imu2_link", 0.54 - 0.46, 0.0, 1.32);
   expectOffset("camera_left_optical_frame", 0.54, 0.06, 1.83);
   expectOffset("camera_right_optical_frame", 0.54, -0.06, 1.83);
-  expectOffset("manipulator_link", 0.54, -0.30, 0.27);
+  expectOffset("manipulator_link", 0.54, 0.30, 0.27);
 }
 
 TEST(ModelTf, CameraLooksDownWithImageTopForward) {
@@ -86,9 +86,11 @@ TEST(ModelTf, ArticulationSignAndRearAxle) {
   EXPECT_NEAR(t.transform.translation.z, 0.3048, 1e-6);
   // Both halves fold towards the inside of the turn: front turned left -> rear axle to the left.
   EXPECT_GT(t.transform.translation.y, 0.91);
-  const auto ee = lookup("manipulator_link", "end_effector_link").transform.translation;
-  EXPECT_NEAR(ee.y, 0.2, 1e-6);
-  EXPECT_NEAR(ee.z, 0.5, 1e-6);
+  // Nozzle = (0.54, 0.30 - h, 0.27 + v) in base_link for h = 0.2, v = 0.5.
+  const auto ee = lookup("base_link", "end_effector_link").transform.translation;
+  EXPECT_NEAR(ee.x, 0.54, 1e-6);
+  EXPECT_NEAR(ee.y, 0.10, 1e-6);
+  EXPECT_NEAR(ee.z, 0.77, 1e-6);
 }
 
 int main(int argc, char** argv) {

@@ -8,8 +8,11 @@
 #include <set>
 
 #include "cotton_rover/common/yaml_param_reader.h"
-#include "cotton_rover/fake/drive_demo.h"
-#include "cotton_rover/fake/fake_drive.h"
+#include "cotton_rover/common/wheel_odometry.h"
+#include "cotton_rover/control/navigator.h"
+#include "cotton_rover/demo/drive_demo.h"
+#include "cotton_rover/localization/dual_filter.h"
+#include "cotton_rover/sim/run_params.h"
 
 namespace cr = cotton_rover::common;
 
@@ -35,8 +38,12 @@ const std::map<std::string, std::function<std::vector<std::string>(const std::st
 checkers() {
   static const std::map<std::string, std::function<std::vector<std::string>(const std::string&)>>
       table{
-          {"fake_hardware.yaml", checkFile<cotton_rover::fake::FakeHardwareParams>},
-          {"demo_drive.yaml", checkFile<cotton_rover::fake::DriveDemoParams>},
+          {"demo_drive.yaml", checkFile<cotton_rover::demo::DriveDemoParams>},
+          {"field_sim.yaml", checkFile<cotton_rover::sim::SimRunParams>},
+          {"localization.yaml", checkFile<cotton_rover::localization::LocalizationParams>},
+          {"localization_jackal.yaml", checkFile<cotton_rover::localization::LocalizationParams>},
+          {"navigation.yaml", checkFile<cotton_rover::control::NavigationConfig>},
+          {"wheel_odometry.yaml", checkFile<cr::WheelOdometryParams>},
       };
   return table;
 }
@@ -71,16 +78,16 @@ TEST(Configs, EveryShippedConfigLoadsCleanly) {
 
 TEST(Configs, BadValueIsReportedWithKeyAndRange) {
   const auto reader = cr::YamlParamReader::fromString(
-      "update_rate: 5000\nstatus_rate: 20\ndrive: {geometry: {front_length: 0.91}}\n");
-  cotton_rover::fake::FakeHardwareParams params;
+      "wheel_circumference: 50\ngeometry: {front_length: 0.91}\n");
+  cr::WheelOdometryParams params;
   const auto errors = cr::loadParams(reader, params);
-  bool saw_rate = false, saw_missing = false;
+  bool saw_range = false, saw_missing = false;
   for (const auto& e : errors) {
-    if (e.find("update_rate = 5000 is outside [10, 1000] Hz") != std::string::npos) saw_rate = true;
-    if (e.find("missing parameter drive/geometry/rear_length") != std::string::npos)
-      saw_missing = true;
+    if (e.find("wheel_circumference = 50 is outside [0.1, 10] m") != std::string::npos)
+      saw_range = true;
+    if (e.find("missing parameter geometry/rear_length") != std::string::npos) saw_missing = true;
   }
-  EXPECT_TRUE(saw_rate) << cr::joinErrors(errors);
+  EXPECT_TRUE(saw_range) << cr::joinErrors(errors);
   EXPECT_TRUE(saw_missing) << cr::joinErrors(errors);
 }
 

@@ -2,7 +2,8 @@
 /// @file yaml_param_reader.h
 /// ParamReader over a YAML file (yaml-cpp), for tests and offline tools that load the same
 /// config/*.yaml files the nodes get from the parameter server.  Keys use '/' between nesting
-/// levels, as on the parameter server ("geometry/front_length").
+/// levels, as on the parameter server ("geometry/front_length"); a numeric level indexes a
+/// sequence, so lists of maps read as "ground_zones/0/name".
 
 #include <memory>
 #include <string>
@@ -33,7 +34,9 @@ class YamlParamReader : public ParamReader {
   bool getString(const std::string& key, std::string& value) const override;
   bool getNumberList(const std::string& key, std::vector<double>& value) const override;
 
-  /// Every leaf key under the root, '/'-separated (to detect unknown keys).
+  /// Number of elements of the sequence at `key` (0 when absent or not a sequence).
+  int listSize(const std::string& key) const;
+  /// Every leaf key under the root, '/'-separated with sequence indices (to detect unknown keys).
   std::vector<std::string> keys() const;
 
  private:
