@@ -34,5 +34,26 @@ void LinkHandler::sendError(protocol::ErrorCode code, uint8_t rejected_type, uin
   send(e);
 }
 
+bool LinkHandler::handleLinkFrame(const protocol::Frame& f, protocol::MsgType command_type,
+                                  uint8_t reset_flags, uint32_t now_ms) {
+  if (f.type == command_type) return false;
+  switch (f.type) {
+    case protocol::MsgType::kHello: {
+      protocol::Hello h;
+      if (protocol::decode(f, h) == protocol::ErrorCode::kNone) sendHello(reset_flags);
+      break;
+    }
+    case protocol::MsgType::kHeartbeat: {
+      protocol::Heartbeat h;
+      if (protocol::decode(f, h) == protocol::ErrorCode::kNone) answerHeartbeat(h, now_ms);
+      break;
+    }
+    default:
+      sendError(protocol::ErrorCode::kBadDirection, static_cast<uint8_t>(f.type), 0, now_ms);
+      break;
+  }
+  return true;
+}
+
 }  // namespace firmware
 }  // namespace cotton_rover

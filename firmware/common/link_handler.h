@@ -34,6 +34,11 @@ class LinkHandler {
   void answerHeartbeat(const protocol::Heartbeat& h, uint32_t now_ms);
   /// Error reply, at most one per 20 ms (a stream of garbage must not flood the link).
   void sendError(protocol::ErrorCode code, uint8_t rejected_type, uint16_t detail, uint32_t now_ms);
+  /// Answer the link-level frames shared by both controllers: a Hello with our Hello, a
+  /// Heartbeat with its echo, and any type other than this controller's `command_type` with an
+  /// error reply.  Returns false only for a `command_type` frame, which the caller handles.
+  bool handleLinkFrame(const protocol::Frame& f, protocol::MsgType command_type,
+                       uint8_t reset_flags, uint32_t now_ms);
 
  private:
   protocol::Device device_;

@@ -72,31 +72,14 @@ void applyOutputs(const DriveOutputs& o) {
 }
 
 void handleFrame(const protocol::Frame& f, uint32_t now) {
-  switch (f.type) {
-    case protocol::MsgType::kHello: {
-      protocol::Hello h;
-      if (protocol::decode(f, h) == protocol::ErrorCode::kNone) g_link.sendHello(g_reset_flags);
-      break;
-    }
-    case protocol::MsgType::kHeartbeat: {
-      protocol::Heartbeat h;
-      if (protocol::decode(f, h) == protocol::ErrorCode::kNone) g_link.answerHeartbeat(h, now);
-      break;
-    }
-    case protocol::MsgType::kDriveCommand: {
-      protocol::DriveCommand c;
-      const protocol::ErrorCode e = protocol::decode(f, c);
-      if (e == protocol::ErrorCode::kNone) {
-        g_core.handleCommand(c, now);
-      } else {
-        g_core.rejectCommand();
-        g_link.sendError(e, static_cast<uint8_t>(f.type), c.sequence, now);
-      }
-      break;
-    }
-    default:
-      g_link.sendError(protocol::ErrorCode::kBadDirection, static_cast<uint8_t>(f.type), 0, now);
-      break;
+  if (g_link.handleLinkFrame(f, protocol::MsgType::kDriveCommand, g_reset_flags, now)) return;
+  protocol::DriveCommand c;
+  const protocol::ErrorCode e = protocol::decode(f, c);
+  if (e == protocol::ErrorCode::kNone) {
+    g_core.handleCommand(c, now);
+  } else {
+    g_core.rejectCommand();
+    g_link.sendError(e, static_cast<uint8_t>(f.type), c.sequence, now);
   }
 }
 

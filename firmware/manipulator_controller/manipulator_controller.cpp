@@ -66,33 +66,16 @@ void setupStepTimer() {
 }
 
 void handleFrame(const protocol::Frame& f, uint32_t now) {
-  switch (f.type) {
-    case protocol::MsgType::kHello: {
-      protocol::Hello h;
-      if (protocol::decode(f, h) == protocol::ErrorCode::kNone) g_link.sendHello(g_reset_flags);
-      break;
-    }
-    case protocol::MsgType::kHeartbeat: {
-      protocol::Heartbeat h;
-      if (protocol::decode(f, h) == protocol::ErrorCode::kNone) g_link.answerHeartbeat(h, now);
-      break;
-    }
-    case protocol::MsgType::kManipulatorCommand: {
-      protocol::ManipulatorCommand c;
-      protocol::ErrorCode e = protocol::decode(f, c);
-      if (e == protocol::ErrorCode::kNone) {
-        ATOMIC_BLOCK(ATOMIC_RESTORESTATE) { e = g_core.handleCommand(c, now); }
-      } else {
-        ATOMIC_BLOCK(ATOMIC_RESTORESTATE) { g_core.rejectCommand(); }
-      }
-      if (e != protocol::ErrorCode::kNone) {
-        g_link.sendError(e, static_cast<uint8_t>(f.type), c.sequence, now);
-      }
-      break;
-    }
-    default:
-      g_link.sendError(protocol::ErrorCode::kBadDirection, static_cast<uint8_t>(f.type), 0, now);
-      break;
+  if (g_link.handleLinkFrame(f, protocol::MsgType::kManipulatorCommand, g_reset_flags, now)) return;
+  protocol::ManipulatorCommand c;
+  protocol::ErrorCode e = protocol::decode(f, c);
+  if (e == protocol::ErrorCode::kNone) {
+    ATOMIC_BLOCK(ATOMIC_RESTORESTATE) { e = g_core.handleCommand(c, now); }
+  } else {
+    ATOMIC_BLOCK(ATOMIC_RESTORESTATE) { g_core.rejectCommand(); }
+  }
+  if (e != protocol::ErrorCode::kNone) {
+    g_link.sendError(e, static_cast<uint8_t>(f.type), c.sequence, now);
   }
 }
 

@@ -21,31 +21,14 @@ DriveEmulator::DriveEmulator(const firmware::DriveConfig& config, uint8_t reset_
 }
 
 void DriveEmulator::handleFrame(const protocol::Frame& f, uint32_t now) {
-  switch (f.type) {
-    case MsgType::kHello: {
-      protocol::Hello h;
-      if (protocol::decode(f, h) == ErrorCode::kNone) link_.sendHello(reset_flags_);
-      break;
-    }
-    case MsgType::kHeartbeat: {
-      protocol::Heartbeat h;
-      if (protocol::decode(f, h) == ErrorCode::kNone) link_.answerHeartbeat(h, now);
-      break;
-    }
-    case MsgType::kDriveCommand: {
-      protocol::DriveCommand c;
-      const ErrorCode e = protocol::decode(f, c);
-      if (e == ErrorCode::kNone) {
-        core_.handleCommand(c, now);
-      } else {
-        core_.rejectCommand();
-        link_.sendError(e, static_cast<uint8_t>(f.type), c.sequence, now);
-      }
-      break;
-    }
-    default:
-      link_.sendError(ErrorCode::kBadDirection, static_cast<uint8_t>(f.type), 0, now);
-      break;
+  if (link_.handleLinkFrame(f, MsgType::kDriveCommand, reset_flags_, now)) return;
+  protocol::DriveCommand c;
+  const ErrorCode e = protocol::decode(f, c);
+  if (e == ErrorCode::kNone) {
+    core_.handleCommand(c, now);
+  } else {
+    core_.rejectCommand();
+    link_.sendError(e, static_cast<uint8_t>(f.type), c.sequence, now);
   }
 }
 
@@ -90,32 +73,15 @@ ManipulatorEmulator::ManipulatorEmulator(const firmware::ManipulatorConfig& conf
 }
 
 void ManipulatorEmulator::handleFrame(const protocol::Frame& f, uint32_t now) {
-  switch (f.type) {
-    case MsgType::kHello: {
-      protocol::Hello h;
-      if (protocol::decode(f, h) == ErrorCode::kNone) link_.sendHello(reset_flags_);
-      break;
-    }
-    case MsgType::kHeartbeat: {
-      protocol::Heartbeat h;
-      if (protocol::decode(f, h) == ErrorCode::kNone) link_.answerHeartbeat(h, now);
-      break;
-    }
-    case MsgType::kManipulatorCommand: {
-      protocol::ManipulatorCommand c;
-      ErrorCode e = protocol::decode(f, c);
-      if (e == ErrorCode::kNone) {
-        e = core_.handleCommand(c, now);
-      } else {
-        core_.rejectCommand();
-      }
-      if (e != ErrorCode::kNone) link_.sendError(e, static_cast<uint8_t>(f.type), c.sequence, now);
-      break;
-    }
-    default:
-      link_.sendError(ErrorCode::kBadDirection, static_cast<uint8_t>(f.type), 0, now);
-      break;
+  if (link_.handleLinkFrame(f, MsgType::kManipulatorCommand, reset_flags_, now)) return;
+  protocol::ManipulatorCommand c;
+  ErrorCode e = protocol::decode(f, c);
+  if (e == ErrorCode::kNone) {
+    e = core_.handleCommand(c, now);
+  } else {
+    core_.rejectCommand();
   }
+  if (e != ErrorCode::kNone) link_.sendError(e, static_cast<uint8_t>(f.type), c.sequence, now);
 }
 
 void ManipulatorEmulator::loopPass(uint32_t now) {
