@@ -90,8 +90,9 @@ DriveInput DriveDemo::step(const DemoObservation& obs, bool& send) {
       break;
     case Phase::Silent:
       send = false;
+      // From the last command sent to the stamp of the first status with safe outputs.
       if (summary_.safe_time < 0.0 && obs.watchdog_tripped && obs.swashplate == 0.0)
-        summary_.safe_time = obs.time - silent_since_;
+        summary_.safe_time = obs.status_time - silent_since_;
       if (summary_.safe_time >= 0.0 && std::fabs(obs.speed) < 0.02) {
         summary_.stop_time = obs.time - silent_since_;
         std::string failure;

@@ -36,6 +36,7 @@ inline demo::DemoObservation toObservation(const DriveStatus& status,
                                            const nav_msgs::Odometry& truth, double now) {
   demo::DemoObservation obs;
   obs.time = now;
+  obs.status_time = status.header.stamp.toSec();
   obs.truth.x = truth.pose.pose.position.x;
   obs.truth.y = truth.pose.pose.position.y;
   obs.truth.yaw = quaternionToYaw(truth.pose.pose.orientation);

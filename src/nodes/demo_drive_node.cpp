@@ -29,11 +29,11 @@ int main(int argc, char** argv) {
   ros::Publisher cmd_pub = nh.advertise<DriveCommand>("drive/command", 10);
 
   ros::Rate rate(50.0);
-  const ros::Time start = ros::Time::now();
+  const ros::WallTime start = ros::WallTime::now();
   while (ros::ok() && demo.phase() != cotton_rover::demo::DriveDemo::Phase::Done) {
     ros::spinOnce();
     if (!status || !truth) {
-      if ((ros::Time::now() - start).toSec() > 20.0) {
+      if ((ros::WallTime::now() - start).toSec() > 20.0) {
         ROS_FATAL("demo_drive: no drive/status or ground_truth/odom after 20 s");
         return 1;
       }
@@ -42,8 +42,7 @@ int main(int argc, char** argv) {
     }
     bool send = false;
     const auto cmd = demo.step(
-        cotton_rover::nodes::toObservation(*status, *truth,
-                                           (status->header.stamp - start).toSec()),
+        cotton_rover::nodes::toObservation(*status, *truth, ros::Time::now().toSec()),
         send);
     if (send) {
       DriveCommand msg = cotton_rover::nodes::toMsg(cmd);

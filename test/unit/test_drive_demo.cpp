@@ -30,7 +30,8 @@ cd::DemoSummary runDemo(const std::string& scenario, const cd::DriveDemoParams& 
     if (!have_status) continue;
     const cs::RoverTruth truth = world.truth();
     cd::DemoObservation obs;
-    obs.time = status.stamp_ns * 1e-9;
+    obs.time = world.time();
+    obs.status_time = status.stamp_ns * 1e-9;
     obs.truth = truth.drive.front;
     obs.articulation = status.articulation;
     obs.speed = status.speed;

@@ -52,7 +52,8 @@ struct DriveInput {
 
 /// What the demo observes at one instant.
 struct DemoObservation {
-  double time = 0.0;          ///< [s]
+  double time = 0.0;          ///< when this step runs (a command sent now leaves at this time) [s]
+  double status_time = 0.0;   ///< stamp of the drive status below [s]
   common::Pose2D truth;       ///< ground-truth front axle pose
   double articulation = 0.0;  ///< measured [rad]
   double speed = 0.0;         ///< measured [m/s]
