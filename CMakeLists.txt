@@ -164,9 +164,22 @@ target_link_libraries(evaluate_localization ${PROJECT_NAME}_localization ${PROJE
   ${catkin_LIBRARIES})
 
 # ---------------------------------------------------------------- nodes (thin ROS wrappers)
+add_executable(drive_bridge src/nodes/drive_bridge_node.cpp)
+target_link_libraries(drive_bridge ${PROJECT_NAME}_common ${PROJECT_NAME}_hardware ${catkin_LIBRARIES})
+add_dependencies(drive_bridge ${PROJECT_NAME}_generate_messages_cpp)
+
+add_executable(fake_hardware src/nodes/fake_hardware_node.cpp)
+target_link_libraries(fake_hardware ${PROJECT_NAME}_hardware_sim ${catkin_LIBRARIES})
+add_dependencies(fake_hardware ${PROJECT_NAME}_generate_messages_cpp)
+
 add_executable(field_sim src/nodes/field_sim_node.cpp)
 target_link_libraries(field_sim ${PROJECT_NAME}_sim ${catkin_LIBRARIES})
 add_dependencies(field_sim ${PROJECT_NAME}_generate_messages_cpp)
+
+add_executable(manipulator_bridge src/nodes/manipulator_bridge_node.cpp)
+target_link_libraries(manipulator_bridge ${PROJECT_NAME}_common ${PROJECT_NAME}_hardware
+  ${catkin_LIBRARIES})
+add_dependencies(manipulator_bridge ${PROJECT_NAME}_generate_messages_cpp)
 
 add_executable(wheel_odometry src/nodes/wheel_odometry_node.cpp)
 target_link_libraries(wheel_odometry ${PROJECT_NAME}_common ${catkin_LIBRARIES})
@@ -189,7 +202,8 @@ install(TARGETS ${PROJECT_NAME}_common ${PROJECT_NAME}_config ${PROJECT_NAME}_co
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
 )
-install(TARGETS benchmark_sim demo_drive evaluate_localization field_sim wheel_odometry
+install(TARGETS benchmark_sim demo_drive drive_bridge evaluate_localization fake_hardware
+                field_sim manipulator_bridge wheel_odometry
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 install(DIRECTORY include/${PROJECT_NAME}/
@@ -316,4 +330,20 @@ if(CATKIN_ENABLE_TESTING)
 
   add_rostest_gtest(test_replay_bag test/rostest/replay_bag.test test/rostest/test_replay_bag.cpp)
   target_link_libraries(test_replay_bag ${catkin_LIBRARIES})
+
+  # The bridges against the fake hardware (emulated controllers behind ptys) through sim.launch.
+  add_rostest_gtest(test_bridge_fake_hardware test/rostest/bridge_fake_hardware.test
+    test/rostest/test_bridge_fake_hardware.cpp)
+  target_link_libraries(test_bridge_fake_hardware ${catkin_LIBRARIES})
+  add_dependencies(test_bridge_fake_hardware ${PROJECT_NAME}_generate_messages_cpp drive_bridge
+    fake_hardware manipulator_bridge wheel_odometry)
+
+  # The bridges against the real firmware images in simavr (.ws/firmware, built by scripts/setup).
+  add_rostest_gtest(test_bridge_simavr test/rostest/bridge_simavr.test
+    test/rostest/test_bridge_simavr.cpp)
+  target_link_libraries(test_bridge_simavr ${catkin_LIBRARIES})
+  target_compile_definitions(test_bridge_simavr PRIVATE
+    COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(test_bridge_simavr ${PROJECT_NAME}_generate_messages_cpp drive_bridge
+    manipulator_bridge)
 endif()

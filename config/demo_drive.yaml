@@ -10,6 +10,7 @@ arc_angle: 1.57               # heading change driven on the circle [rad], 0.2..
 swashplate: 0.8               # swashplate command, fraction of travel, 0.3..1, default 0.8
 throttle: 1.0                 # throttle command, fraction, 0.1..1, default 1.0
 watchdog_limit: 0.3           # drive outputs must be safe this soon after commands stop [s], 0.05..2, default 0.3
+status_period: 0.05           # drive status period (20 Hz): a safe state shows up to this late [s], 0..1, default 0.05
 timeout: 60.0                 # demo fails after this long [s], 5..3600, default 60
 wheel_circumference: 1.9151   # front wheel circumference [m], 0.1..10, default 1.9151 (paper)
 encoder_pulses: 1024          # encoder pulses per revolution, 1..100000, default 1024 (paper)

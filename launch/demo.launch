@@ -2,9 +2,14 @@
      Today: drive the simulated rover, check the turning geometry and the drive watchdog. -->
 <launch>
   <arg name="rviz" default="false" doc="start rviz (needs a display)"/>
+  <!-- serial: the fake Arduinos (the firmware's own logic over ptys) and the real bridges; when
+       the demo stops commanding, the drive bridge commands the safe state after 0.2 s.
+       topic: the simulator's controller models take the commands directly (watchdog 0.25 s). -->
+  <arg name="hardware" default="serial" doc="sim.launch hardware: serial or topic"/>
 
   <include file="$(find cotton_rover)/launch/sim.launch">
     <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="hardware" value="$(arg hardware)"/>
     <arg name="camera" value="false"/>
   </include>
 

@@ -1,6 +1,5 @@
-<!-- The real rover on the Jetson.  The serial bridges to the two Arduino Mega controllers
-     (drive_bridge, manipulator_bridge) join here with the hardware-interface issue; their
-     ports are declared now so that deployment scripts do not change. -->
+<!-- The real rover on the Jetson: the robot model, the serial bridges to the two Arduino Mega
+     controllers (drive_bridge, manipulator_bridge) and the wheel odometry. -->
 <launch>
   <arg name="rviz" default="false" doc="start rviz (needs a display)"/>
   <arg name="drive_port" default="/dev/ttyACM0" doc="serial port of the drive controller"/>
@@ -11,11 +10,19 @@
     <arg name="rviz" value="$(arg rviz)"/>
   </include>
 
-  <include file="$(find cotton_rover)/launch/include/drive_odometry.launch"/>
-
-  <group ns="hardware">
-    <param name="drive_port" value="$(arg drive_port)"/>
-    <param name="manipulator_port" value="$(arg manipulator_port)"/>
+  <!-- A bridge that dies is restarted; the controllers' 250 ms watchdogs hold the rover safe
+       meanwhile, and the restarted bridge refuses motion until a fresh command arrives. -->
+  <node pkg="cotton_rover" type="drive_bridge" name="drive_bridge" respawn="true" respawn_delay="1">
+    <rosparam command="load" file="$(find cotton_rover)/config/drive_bridge.yaml"/>
+    <param name="port" value="$(arg drive_port)"/>
     <param name="baud" value="$(arg baud)"/>
-  </group>
+  </node>
+  <node pkg="cotton_rover" type="manipulator_bridge" name="manipulator_bridge" respawn="true"
+        respawn_delay="1">
+    <rosparam command="load" file="$(find cotton_rover)/config/manipulator_bridge.yaml"/>
+    <param name="port" value="$(arg manipulator_port)"/>
+    <param name="baud" value="$(arg baud)"/>
+  </node>
+
+  <include file="$(find cotton_rover)/launch/include/drive_odometry.launch"/>
 </launch>

@@ -25,7 +25,9 @@ double fitCircleRadius(const std::vector<common::Pose2D>& points) {
   return std::sqrt(p(2) + 0.25 * (p(0) * p(0) + p(1) * p(1)));
 }
 
-DriveDemo::DriveDemo(const DriveDemoParams& params) : params_(params) {}
+DriveDemo::DriveDemo(const DriveDemoParams& params) : params_(params) {
+  summary_.status_period = params_.status_period;
+}
 
 void DriveDemo::finish(const std::string& failure) {
   phase_ = Phase::Done;
@@ -90,8 +92,10 @@ DriveInput DriveDemo::step(const DemoObservation& obs, bool& send) {
       break;
     case Phase::Silent:
       send = false;
-      // From the last command sent to the stamp of the first status with safe outputs.
-      if (summary_.safe_time < 0.0 && obs.watchdog_tripped && obs.swashplate == 0.0)
+      // From the last command sent to the stamp of the first status with safe outputs
+      // (motion refused, swashplate neutral, throttle idle).
+      if (summary_.safe_time < 0.0 && !obs.motion_allowed && obs.swashplate == 0.0 &&
+          obs.throttle == 0.0)
         summary_.safe_time = obs.status_time - silent_since_;
       if (summary_.safe_time >= 0.0 && std::fabs(obs.speed) < 0.02) {
         summary_.stop_time = obs.time - silent_since_;
@@ -100,8 +104,8 @@ DriveInput DriveDemo::step(const DemoObservation& obs, bool& send) {
             std::fabs(summary_.radius_measured - summary_.radius_expected) /
             summary_.radius_expected;
         if (!(radius_err < 0.02)) failure = "turning radius off by more than 2 %";
-        // Statuses come at 20 Hz: allow the stamp quantisation (1 us) on the limit itself.
-        if (summary_.safe_time > params_.watchdog_limit + 1e-6)
+        // The outputs went safe at most one status period before the status that shows it.
+        if (summary_.safe_time - params_.status_period > params_.watchdog_limit + 1e-6)
           failure = "drive outputs not safe within the watchdog limit";
         finish(failure);
       } else if (obs.time - silent_since_ > 5.0) {
@@ -124,11 +128,11 @@ std::string DemoSummary::text() const {
                 "  articulation held          %8.2f deg\n"
                 "  turning radius, measured   %8.3f m\n"
                 "  turning radius, Lf*cot(g/2)%8.3f m (g = angle held)\n"
-                "  outputs safe after silence %8.3f s (watchdog 0.25 s)\n"
+                "  outputs safe after silence %8.3f s (first safe status; one status = %.3f s)\n"
                 "  rover stopped after silence%8.3f s (plus the drive's lag)\n"
                 "  result: %s%s\n",
                 encoder_distance, true_distance, articulation_held * 180.0 / M_PI,
-                radius_measured, radius_expected, safe_time, stop_time, passed ? "PASS" : "FAIL ",
+                radius_measured, radius_expected, safe_time, status_period, stop_time, passed ? "PASS" : "FAIL ",
                 failure.c_str());
   return buf;
 }

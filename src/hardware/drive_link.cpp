@@ -90,8 +90,15 @@ void DriveLink::update(double now) {
     return;
   }
   const bool fresh = have_cmd_ && (cfg_.command_timeout <= 0.0 || now - cmd_time_ <= cfg_.command_timeout);
-  if (fresh) sendCommand(cmd_, now);
-  // else: upstream is silent -> send nothing, the firmware watchdog takes over.
+  if (fresh) {
+    sendCommand(cmd_, now);
+  } else if (have_cmd_) {
+    // Upstream went silent: command the safe state at once rather than wait for the firmware
+    // watchdog (which still covers a dead bridge or a cut cable).
+    protocol::DriveCommand safe;
+    safe.sequence = sequence_;
+    sendCommand(safe, now);
+  }
 }
 
 void DriveLink::onFrame(const protocol::Frame& f, double now) {

@@ -44,7 +44,8 @@ inline demo::DemoObservation toObservation(const DriveStatus& status,
   obs.speed = status.speed;
   obs.encoder_left_ticks = status.encoder_left_ticks;
   obs.encoder_right_ticks = status.encoder_right_ticks;
-  obs.watchdog_tripped = (status.faults & DriveStatus::FAULT_WATCHDOG) != 0;
+  obs.motion_allowed = status.motion_allowed;
+  obs.throttle = status.throttle;
   obs.swashplate = status.swashplate;
   return obs;
 }

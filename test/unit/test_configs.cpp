@@ -11,6 +11,8 @@
 #include "cotton_rover/common/wheel_odometry.h"
 #include "cotton_rover/control/navigator.h"
 #include "cotton_rover/demo/drive_demo.h"
+#include "cotton_rover/hardware/bridge_params.h"
+#include "cotton_rover/hardware/fake_hardware_params.h"
 #include "cotton_rover/localization/dual_filter.h"
 #include "cotton_rover/sim/run_params.h"
 
@@ -39,9 +41,12 @@ checkers() {
   static const std::map<std::string, std::function<std::vector<std::string>(const std::string&)>>
       table{
           {"demo_drive.yaml", checkFile<cotton_rover::demo::DriveDemoParams>},
+          {"drive_bridge.yaml", checkFile<cotton_rover::hardware::DriveBridgeParams>},
+          {"fake_hardware.yaml", checkFile<cotton_rover::hardware::FakeHardwareParams>},
           {"field_sim.yaml", checkFile<cotton_rover::sim::SimRunParams>},
           {"localization.yaml", checkFile<cotton_rover::localization::LocalizationParams>},
           {"localization_jackal.yaml", checkFile<cotton_rover::localization::LocalizationParams>},
+          {"manipulator_bridge.yaml", checkFile<cotton_rover::hardware::ManipulatorBridgeParams>},
           {"navigation.yaml", checkFile<cotton_rover::control::NavigationConfig>},
           {"wheel_odometry.yaml", checkFile<cr::WheelOdometryParams>},
       };

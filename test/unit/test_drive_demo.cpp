@@ -37,7 +37,8 @@ cd::DemoSummary runDemo(const std::string& scenario, const cd::DriveDemoParams& 
     obs.speed = status.speed;
     obs.encoder_left_ticks = status.encoder_left_ticks;
     obs.encoder_right_ticks = status.encoder_right_ticks;
-    obs.watchdog_tripped = (status.faults & cs::kDriveFaultWatchdog) != 0;
+    obs.motion_allowed = status.motion_allowed;
+    obs.throttle = status.throttle;
     obs.swashplate = status.swashplate;
     bool send = false;
     const cd::DriveInput cmd = demo.step(obs, send);
@@ -66,7 +67,8 @@ TEST(DriveDemo, MeasuresThePaperGeometryOnTheSimulatedRover) {
   EXPECT_NEAR(sum.articulation_held, dp.articulation, 0.03);
   EXPECT_NEAR(sum.radius_measured, sum.radius_expected, 0.02 * sum.radius_expected) << sum.text();
   EXPECT_GT(sum.encoder_distance, dp.straight_distance);
-  EXPECT_LE(sum.safe_time, dp.watchdog_limit + 1e-6);
+  EXPECT_LE(sum.safe_time, dp.watchdog_limit + dp.status_period + 1e-6);
+  EXPECT_GE(sum.safe_time, 0.25 - 1e-6);  // the simulated controller's 250 ms watchdog
   // Encoders over-read the true distance by the ground's longitudinal slip (a few %).
   EXPECT_GT(sum.encoder_distance, sum.true_distance);
   EXPECT_LT(sum.encoder_distance, 1.06 * sum.true_distance);

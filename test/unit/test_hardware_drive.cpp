@@ -213,7 +213,7 @@ TEST(HardwareDrive, MotionGateNeedsLinkBackAndAFreshCommand) {
   EXPECT_TRUE(r.bridge.status(r.now()).motion_allowed);
 }
 
-TEST(HardwareDrive, UpstreamSilenceLetsTheFirmwareWatchdogTrip) {
+TEST(HardwareDrive, UpstreamSilenceMakesTheBridgeCommandTheSafeState) {
   DriveRig r;
   r.step(20);
   r.drive(0.6, 0.5, 0.0);
@@ -226,13 +226,15 @@ TEST(HardwareDrive, UpstreamSilenceLetsTheFirmwareWatchdogTrip) {
     if (r.arduinoSafe()) safe_ms = r.ms;
   }
   ASSERT_NE(safe_ms, 0u);
-  // Bridge stops resending after command_timeout (0.25 s), the firmware 250 ms later.
-  EXPECT_GE(safe_ms - last, 480u);
-  EXPECT_LE(safe_ms - last, 560u);
+  // After command_timeout (0.2 s) the bridge sends enable = 0 at the command rate (40 ms), and
+  // the firmware applies it at once: well inside 0.3 s, without waiting for its watchdog.
+  EXPECT_GE(safe_ms - last, 200u);
+  EXPECT_LE(safe_ms - last, 260u);
   r.step(60);
   const DriveStatusSi s = r.bridge.status(r.now());
-  EXPECT_TRUE(s.faults & protocol::drive_fault::kWatchdog);
+  EXPECT_FALSE(s.motion_allowed);
   EXPECT_FALSE(s.faults & protocol::drive_fault::kLink);  // the link itself is fine
+  EXPECT_FALSE(r.bridge.motionCommanded(r.now()));
   EXPECT_EQ(r.bridge.link().state(), LinkState::kUp);
 }
 

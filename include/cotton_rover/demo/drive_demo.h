@@ -22,6 +22,7 @@ struct DriveDemoParams {
   double swashplate = 0.8;          ///< -1..1
   double throttle = 1.0;            ///< 0..1
   double watchdog_limit = 0.3;      ///< time allowed to stop after the commands stop [s]
+  double status_period = 0.05;      ///< drive status period: a safe state shows up to this late [s]
   double timeout = 60.0;            ///< give up after [s]
   double wheel_circumference = 1.9151;  ///< [m]
   int encoder_pulses = 1024;        ///< pulses per revolution
@@ -35,6 +36,7 @@ struct DriveDemoParams {
     v.number("swashplate", swashplate, 0.3, 1.0, "fraction", "swashplate command");
     v.number("throttle", throttle, 0.1, 1.0, "fraction", "throttle command");
     v.number("watchdog_limit", watchdog_limit, 0.05, 2.0, "s", "allowed stop time");
+    v.number("status_period", status_period, 0.0, 1.0, "s", "drive status period");
     v.number("timeout", timeout, 5.0, 3600.0, "s", "demo time limit");
     v.number("wheel_circumference", wheel_circumference, 0.1, 10.0, "m", "front wheel");
     v.integer("encoder_pulses", encoder_pulses, 1, 100000, "pulses/rev", "encoder resolution");
@@ -59,8 +61,9 @@ struct DemoObservation {
   double speed = 0.0;         ///< measured [m/s]
   long long encoder_left_ticks = 0;   ///< front wheels; their mean follows the front axle centre
   long long encoder_right_ticks = 0;
-  bool watchdog_tripped = false;
+  bool motion_allowed = true;  ///< the drive controller reports motion allowed
   double swashplate = 0.0;    ///< swashplate output applied by the controller, -1..1
+  double throttle = 0.0;      ///< throttle output applied by the controller, 0..1
 };
 
 /// Result of the demo.
@@ -72,7 +75,8 @@ struct DemoSummary {
   double radius_measured = 0.0;       ///< fitted front-axle circle [m]
   double radius_expected = 0.0;       ///< Lf cot(gamma/2) for the gamma held [m]
   double articulation_held = 0.0;     ///< mean measured articulation on the circle [rad]
-  double safe_time = -1.0;            ///< commands silent -> outputs safe (watchdog) [s]
+  double safe_time = -1.0;            ///< last command -> first status with safe outputs [s]
+  double status_period = 0.0;         ///< its resolution [s]
   double stop_time = -1.0;            ///< commands silent -> speed ~0 [s]
   std::string failure;                ///< why it did not pass
   std::string text() const;           ///< printable table

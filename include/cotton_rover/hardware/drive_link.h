@@ -6,9 +6,9 @@
 /// Safety design (issue 4: "losing the link stops the rover"):
 ///  - The last accepted command is resent every command_period (25 Hz), so the firmware's 250 ms
 ///    watchdog stays fed while commands keep coming.  Heartbeats never feed it.
-///  - Upstream silence: once the last command is older than command_timeout the bridge stops
-///    sending commands altogether, and the firmware watchdog puts the drive in its safe state
-///    250 ms later (WATCHDOG fault in the status).
+///  - Upstream silence: once the last command is older than command_timeout (0.2 s) the bridge
+///    sends enable = 0 (the safe state) at the command rate instead, so the drive stops within
+///    0.2 s + one command period; the firmware watchdog still covers a dead bridge.
 ///  - Link loss: UP -> STALE after stale_timeout (0.2 s) without a valid frame.  From then on the
 ///    gate is closed and the bridge sends enable = 0 (the safe state) at the command rate, so a
 ///    controller that still hears us stops at once and one that does not is stopped by its own
@@ -41,7 +41,7 @@ struct DriveCommandSi {
 struct DriveLinkConfig {
   LinkConfig link;                     ///< device must stay kDrive
   double command_period = 0.04;        ///< [s] resend period of the last command (25 Hz >= 20 Hz)
-  double command_timeout = 0.25;       ///< [s] stop resending a command this old; <= 0 = never
+  double command_timeout = 0.2;        ///< [s] a command this old is replaced by the safe state; <= 0 = never
   bool deadband_compensation = false;  ///< DriveCommand flag bit1 (firmware dead-band mapping)
 };
 
