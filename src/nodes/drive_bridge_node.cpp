@@ -88,8 +88,9 @@ class DriveBridge {
     }
     // A status per firmware status frame; without frames (link not up) at down_status_rate, so
     // FAULT_LINK is visible to every consumer.
-    if (drive_.takeStatusUpdate() || t - last_publish_ >= 1.0 / params_.down_status_rate ||
-        t < last_publish_) {
+    // A link state change is published at once: a fault must not wait for the next tick.
+    if (drive_.takeStatusUpdate() || after != before ||
+        t - last_publish_ >= 1.0 / params_.down_status_rate || t < last_publish_) {
       status_pub_.publish(toMsg(drive_.status(t), t));
       last_publish_ = t;
     }

@@ -93,8 +93,9 @@ class ManipulatorBridge {
                  params_.port.c_str(), runner_.lastError().empty() ? "" : ": ",
                  runner_.lastError().c_str());
     }
-    if (manip_.takeStatusUpdate() || t - last_publish_ >= 1.0 / params_.down_status_rate ||
-        t < last_publish_) {
+    // A link state change is published at once: a fault must not wait for the next tick.
+    if (manip_.takeStatusUpdate() || after != before ||
+        t - last_publish_ >= 1.0 / params_.down_status_rate || t < last_publish_) {
       const ch::ManipulatorStatusSi s = manip_.status(t);
       if (s.rejected != cotton_rover::protocol::ErrorCode::kNone && s.command_sequence != warned_sequence_) {
         warned_sequence_ = s.command_sequence;
