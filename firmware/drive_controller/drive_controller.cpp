@@ -1,7 +1,7 @@
 // Drive controller firmware (Arduino Mega 2560): throttle + swashplate servos on Timer1,
 // articulation relays closed-loop on the pot, quadrature encoders in interrupts, e-stop,
 // 250 ms command watchdog, status at 20 Hz.  Logic lives in ../common/drive_core.*.
-// Pin map: firmware/README.md and docs/protocol.md.
+// Pin map: docs/protocol.md (Wiring).
 #include <Arduino.h>
 #include <avr/wdt.h>
 #include <util/atomic.h>

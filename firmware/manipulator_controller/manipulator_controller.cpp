@@ -1,7 +1,7 @@
 // Manipulator controller firmware (Arduino Mega 2560): two step/direction axes driven from a
 // 20 kHz Timer3 interrupt with acceleration limits, limit switches and homing, vacuum relay,
 // brush motor, e-stop, 250 ms command watchdog, status at 20 Hz.
-// Logic lives in ../common/manipulator_core.*; pin map in firmware/README.md.
+// Logic lives in ../common/manipulator_core.*; pin map in docs/protocol.md (Wiring).
 #include <Arduino.h>
 #include <avr/wdt.h>
 #include <util/atomic.h>
