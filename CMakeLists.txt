@@ -50,7 +50,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_common ${PROJECT_NAME}_config ${PROJECT_NAME}_demo
             ${PROJECT_NAME}_protocol ${PROJECT_NAME}_sim ${PROJECT_NAME}_localization
-            ${PROJECT_NAME}_control ${PROJECT_NAME}_hardware
+            ${PROJECT_NAME}_control ${PROJECT_NAME}_hardware ${PROJECT_NAME}_localization_sim
   CATKIN_DEPENDS diagnostic_msgs diagnostic_updater geometry_msgs message_runtime nav_msgs rosbag
                  roscpp sensor_msgs std_msgs tf2 tf2_ros
   DEPENDS EIGEN3 GeographicLib OpenCV
@@ -119,6 +119,7 @@ target_link_libraries(${PROJECT_NAME}_firmware_logic ${PROJECT_NAME}_protocol)
 # hardware: host side of the serial links (ports, ptys, link state, bridges' cores) and the
 # fake Arduinos (the firmware's own logic behind a pty)
 add_library(${PROJECT_NAME}_hardware
+  src/hardware/clock_sync.cpp
   src/hardware/drive_link.cpp
   src/hardware/emulators.cpp
   src/hardware/link.cpp
@@ -147,6 +148,13 @@ add_library(${PROJECT_NAME}_localization
 target_link_libraries(${PROJECT_NAME}_localization ${PROJECT_NAME}_common
   ${GeographicLib_LIBRARIES})
 
+# localization_sim: the localisation cores against the simulator's ground truth (benchmark, test)
+add_library(${PROJECT_NAME}_localization_sim
+  src/localization/sim_benchmark.cpp
+)
+target_link_libraries(${PROJECT_NAME}_localization_sim ${PROJECT_NAME}_localization
+  ${PROJECT_NAME}_control ${PROJECT_NAME}_sim ${PROJECT_NAME}_common)
+
 # control: paths, modified pure pursuit, speed PID, creep, the navigator state machine
 add_library(${PROJECT_NAME}_control
   src/control/field_path.cpp
@@ -163,7 +171,17 @@ add_executable(evaluate_localization src/tools/evaluate_localization.cpp)
 target_link_libraries(evaluate_localization ${PROJECT_NAME}_localization ${PROJECT_NAME}_config
   ${catkin_LIBRARIES})
 
+# benchmark localization: the dual EKF in the simulated paper field against ground truth
+add_executable(benchmark_localization src/tools/benchmark_localization.cpp)
+target_link_libraries(benchmark_localization ${PROJECT_NAME}_localization_sim
+  ${PROJECT_NAME}_config)
+
 # ---------------------------------------------------------------- nodes (thin ROS wrappers)
+add_executable(localization src/nodes/localization_node.cpp)
+target_link_libraries(localization ${PROJECT_NAME}_localization ${PROJECT_NAME}_common
+  ${catkin_LIBRARIES})
+add_dependencies(localization ${PROJECT_NAME}_generate_messages_cpp)
+
 add_executable(drive_bridge src/nodes/drive_bridge_node.cpp)
 target_link_libraries(drive_bridge ${PROJECT_NAME}_common ${PROJECT_NAME}_hardware ${catkin_LIBRARIES})
 add_dependencies(drive_bridge ${PROJECT_NAME}_generate_messages_cpp)
@@ -196,14 +214,15 @@ add_dependencies(demo_drive ${PROJECT_NAME}_generate_messages_cpp)
 # ---------------------------------------------------------------- install
 install(TARGETS ${PROJECT_NAME}_common ${PROJECT_NAME}_config ${PROJECT_NAME}_control
                 ${PROJECT_NAME}_demo ${PROJECT_NAME}_firmware_logic ${PROJECT_NAME}_hardware
-                ${PROJECT_NAME}_hardware_sim ${PROJECT_NAME}_localization ${PROJECT_NAME}_protocol
+                ${PROJECT_NAME}_hardware_sim ${PROJECT_NAME}_localization
+                ${PROJECT_NAME}_localization_sim ${PROJECT_NAME}_protocol
                 ${PROJECT_NAME}_sim
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
 )
-install(TARGETS benchmark_sim demo_drive drive_bridge evaluate_localization fake_hardware
-                field_sim manipulator_bridge wheel_odometry
+install(TARGETS benchmark_localization benchmark_sim demo_drive drive_bridge evaluate_localization
+                fake_hardware field_sim localization manipulator_bridge wheel_odometry
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 install(DIRECTORY include/${PROJECT_NAME}/
@@ -271,6 +290,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_firmware ${PROJECT_NAME}_firmware_logic GTest::gtest_main)
 
   catkin_add_gtest(test_hardware
+    test/unit/test_hardware_clock_sync.cpp
     test/unit/test_hardware_drive.cpp
     test/unit/test_hardware_link.cpp
     test/unit/test_hardware_manipulator.cpp
@@ -304,6 +324,14 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_localization_jackal PRIVATE
     COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+  catkin_add_gtest(test_localization_sim
+    test/unit/test_localization_sim.cpp
+  )
+  target_link_libraries(test_localization_sim ${PROJECT_NAME}_localization_sim
+    ${PROJECT_NAME}_config GTest::gtest_main)
+  target_compile_definitions(test_localization_sim PRIVATE
+    COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
   catkin_add_gtest(test_control
     test/unit/test_control_navigator.cpp
     test/unit/test_control_path.cpp
@@ -327,6 +355,12 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_bad_params PRIVATE
     COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_bad_params field_sim)
+
+  add_rostest_gtest(test_localization_sim_node test/rostest/localization_sim.test
+    test/rostest/test_localization_sim_node.cpp)
+  target_link_libraries(test_localization_sim_node ${catkin_LIBRARIES})
+  add_dependencies(test_localization_sim_node ${PROJECT_NAME}_generate_messages_cpp localization
+    drive_bridge fake_hardware field_sim manipulator_bridge wheel_odometry)
 
   add_rostest_gtest(test_replay_bag test/rostest/replay_bag.test test/rostest/test_replay_bag.cpp)
   target_link_libraries(test_replay_bag ${catkin_LIBRARIES})

@@ -34,8 +34,8 @@ imu0:                         # first Phidget 1044 IMU, 0.95 m high, 0.31 m behi
   use_in_local: true                    # fused by the local (odom) filter [bool], default true
   use_in_global: true                   # fused by the global (map) filter [bool], default true
   covariance_override: [0, 0, 0,  0, 0, 0,  0, 0, 0,  0, 0, 0,  0, 0, 0]  # variance used instead of the message's when > 0 [unit^2], 0..1e6 each, default all 0 (use the message)
-  pose_rejection_threshold: 1.0e9       # Mahalanobis gate of the pose part [sigma], 0.1..1e9, default 1e9 (off)
-  twist_rejection_threshold: 1.0e9      # Mahalanobis gate of the twist part [sigma], 0.1..1e9, default 1e9 (off)
+  pose_rejection_threshold: 1.0e+9       # Mahalanobis gate of the pose part [sigma], 0.1..1e9, default 1e9 (off)
+  twist_rejection_threshold: 1.0e+9      # Mahalanobis gate of the twist part [sigma], 0.1..1e9, default 1e9 (off)
   acceleration_rejection_threshold: 5.0 # Mahalanobis gate of the acceleration part [sigma], 0.1..1e9, default 1e9 (off)
   remove_gravitational_acceleration: true  # IMU: subtract gravity using the message orientation [bool], default true
   timeout: 0.5                          # timed out (diagnostic ERROR) after this long without accepted data [s], 0.001..1e4, default 0.5
@@ -48,8 +48,8 @@ imu1:                         # second Phidget 1044 IMU, 1.32 m high, 0.46 m beh
   use_in_local: true                    # fused by the local (odom) filter [bool], default true
   use_in_global: true                   # fused by the global (map) filter [bool], default true
   covariance_override: [0, 0, 0,  0, 0, 0,  0, 0, 0,  0, 0, 0,  0, 0, 0]  # variance used instead of the message's when > 0 [unit^2], 0..1e6 each, default all 0 (use the message)
-  pose_rejection_threshold: 1.0e9       # Mahalanobis gate of the pose part [sigma], 0.1..1e9, default 1e9 (off)
-  twist_rejection_threshold: 1.0e9      # Mahalanobis gate of the twist part [sigma], 0.1..1e9, default 1e9 (off)
+  pose_rejection_threshold: 1.0e+9       # Mahalanobis gate of the pose part [sigma], 0.1..1e9, default 1e9 (off)
+  twist_rejection_threshold: 1.0e+9      # Mahalanobis gate of the twist part [sigma], 0.1..1e9, default 1e9 (off)
   acceleration_rejection_threshold: 5.0 # Mahalanobis gate of the acceleration part [sigma], 0.1..1e9, default 1e9 (off)
   remove_gravitational_acceleration: true  # IMU: subtract gravity using the message orientation [bool], default true
   timeout: 0.5                          # timed out (diagnostic ERROR) after this long without accepted data [s], 0.001..1e4, default 0.5
@@ -62,9 +62,9 @@ odom0:                         # front-wheel quadrature encoders (vx; vy = vz = 
   use_in_local: true                    # fused by the local (odom) filter [bool], default true
   use_in_global: true                   # fused by the global (map) filter [bool], default true
   covariance_override: [0, 0, 0,  0, 0, 0,  0, 0, 0,  0, 0, 0,  0, 0, 0]  # variance used instead of the message's when > 0 [unit^2], 0..1e6 each, default all 0 (use the message)
-  pose_rejection_threshold: 1.0e9       # Mahalanobis gate of the pose part [sigma], 0.1..1e9, default 1e9 (off)
+  pose_rejection_threshold: 1.0e+9       # Mahalanobis gate of the pose part [sigma], 0.1..1e9, default 1e9 (off)
   twist_rejection_threshold: 10.0       # Mahalanobis gate of the twist part [sigma], 0.1..1e9, default 1e9 (off)
-  acceleration_rejection_threshold: 1.0e9  # Mahalanobis gate of the acceleration part [sigma], 0.1..1e9, default 1e9 (off)
+  acceleration_rejection_threshold: 1.0e+9  # Mahalanobis gate of the acceleration part [sigma], 0.1..1e9, default 1e9 (off)
   remove_gravitational_acceleration: false  # IMU: subtract gravity using the message orientation [bool], default true
   timeout: 0.5                          # timed out (diagnostic ERROR) after this long without accepted data [s], 0.001..1e4, default 0.5
   max_age: 1.0                          # data older than the newest stamp by more than this are stale [s], 0.001..1e4, default 1.0
@@ -77,8 +77,8 @@ gps0:                         # Emlid Reach RS RTK-GPS on the 2.46 m mast (globa
   use_in_global: true                   # fused by the global (map) filter [bool], default true
   covariance_override: [0, 0, 0,  0, 0, 0,  0, 0, 0,  0, 0, 0,  0, 0, 0]  # variance used instead of the message's when > 0 [unit^2], 0..1e6 each, default all 0 (use the message)
   pose_rejection_threshold: 10.0        # Mahalanobis gate of the pose part [sigma], 0.1..1e9, default 1e9 (off)
-  twist_rejection_threshold: 1.0e9      # Mahalanobis gate of the twist part [sigma], 0.1..1e9, default 1e9 (off)
-  acceleration_rejection_threshold: 1.0e9  # Mahalanobis gate of the acceleration part [sigma], 0.1..1e9, default 1e9 (off)
+  twist_rejection_threshold: 1.0e+9      # Mahalanobis gate of the twist part [sigma], 0.1..1e9, default 1e9 (off)
+  acceleration_rejection_threshold: 1.0e+9  # Mahalanobis gate of the acceleration part [sigma], 0.1..1e9, default 1e9 (off)
   remove_gravitational_acceleration: false  # IMU: subtract gravity using the message orientation [bool], default true
   timeout: 1.0                          # timed out (diagnostic ERROR) after this long without accepted data [s], 0.001..1e4, default 0.5
   max_age: 2.0                          # data older than the newest stamp by more than this are stale [s], 0.001..1e4, default 1.0

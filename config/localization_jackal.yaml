@@ -35,9 +35,9 @@ imu0:                         # the Jackal IMU (robot_localization imu0)
   use_in_local: true                    # fused by the local (odom) filter [bool], default true
   use_in_global: true                   # fused by the global (map) filter [bool], default true
   covariance_override: [0, 0, 0,  0, 0, 0,  0, 0, 0,  0, 0, 0,  0, 0, 0]  # variance used instead of the message's when > 0 [unit^2], 0..1e6 each, default all 0 (use the message)
-  pose_rejection_threshold: 1.0e9       # Mahalanobis gate of the pose part [sigma], 0.1..1e9, default 1e9 (off)
-  twist_rejection_threshold: 1.0e9      # Mahalanobis gate of the twist part [sigma], 0.1..1e9, default 1e9 (off)
-  acceleration_rejection_threshold: 1.0e9  # Mahalanobis gate of the acceleration part [sigma], 0.1..1e9, default 1e9 (off)
+  pose_rejection_threshold: 1.0e+9       # Mahalanobis gate of the pose part [sigma], 0.1..1e9, default 1e9 (off)
+  twist_rejection_threshold: 1.0e+9      # Mahalanobis gate of the twist part [sigma], 0.1..1e9, default 1e9 (off)
+  acceleration_rejection_threshold: 1.0e+9  # Mahalanobis gate of the acceleration part [sigma], 0.1..1e9, default 1e9 (off)
   remove_gravitational_acceleration: true  # IMU: subtract gravity using the message orientation [bool], default true
   timeout: 0.1                          # timed out (diagnostic ERROR) after this long without accepted data [s], 0.001..1e4, default 0.5
   max_age: 1.0                          # data older than the newest stamp by more than this are stale [s], 0.001..1e4, default 1.0
@@ -49,9 +49,9 @@ imu1:                         # unused
   use_in_local: true                    # fused by the local (odom) filter [bool], default true
   use_in_global: true                   # fused by the global (map) filter [bool], default true
   covariance_override: [0, 0, 0,  0, 0, 0,  0, 0, 0,  0, 0, 0,  0, 0, 0]  # variance used instead of the message's when > 0 [unit^2], 0..1e6 each, default all 0 (use the message)
-  pose_rejection_threshold: 1.0e9       # Mahalanobis gate of the pose part [sigma], 0.1..1e9, default 1e9 (off)
-  twist_rejection_threshold: 1.0e9      # Mahalanobis gate of the twist part [sigma], 0.1..1e9, default 1e9 (off)
-  acceleration_rejection_threshold: 1.0e9  # Mahalanobis gate of the acceleration part [sigma], 0.1..1e9, default 1e9 (off)
+  pose_rejection_threshold: 1.0e+9       # Mahalanobis gate of the pose part [sigma], 0.1..1e9, default 1e9 (off)
+  twist_rejection_threshold: 1.0e+9      # Mahalanobis gate of the twist part [sigma], 0.1..1e9, default 1e9 (off)
+  acceleration_rejection_threshold: 1.0e+9  # Mahalanobis gate of the acceleration part [sigma], 0.1..1e9, default 1e9 (off)
   remove_gravitational_acceleration: true  # IMU: subtract gravity using the message orientation [bool], default true
   timeout: 0.5                          # timed out (diagnostic ERROR) after this long without accepted data [s], 0.001..1e4, default 0.5
   max_age: 1.0                          # data older than the newest stamp by more than this are stale [s], 0.001..1e4, default 1.0
@@ -63,9 +63,9 @@ odom0:                         # the Jackal wheel odometry (robot_localization o
   use_in_local: true                    # fused by the local (odom) filter [bool], default true
   use_in_global: true                   # fused by the global (map) filter [bool], default true
   covariance_override: [0, 0, 0,  0, 0, 0,  0, 0, 0,  0, 0, 0,  0, 0, 0]  # variance used instead of the message's when > 0 [unit^2], 0..1e6 each, default all 0 (use the message)
-  pose_rejection_threshold: 1.0e9       # Mahalanobis gate of the pose part [sigma], 0.1..1e9, default 1e9 (off)
-  twist_rejection_threshold: 1.0e9      # Mahalanobis gate of the twist part [sigma], 0.1..1e9, default 1e9 (off)
-  acceleration_rejection_threshold: 1.0e9  # Mahalanobis gate of the acceleration part [sigma], 0.1..1e9, default 1e9 (off)
+  pose_rejection_threshold: 1.0e+9       # Mahalanobis gate of the pose part [sigma], 0.1..1e9, default 1e9 (off)
+  twist_rejection_threshold: 1.0e+9      # Mahalanobis gate of the twist part [sigma], 0.1..1e9, default 1e9 (off)
+  acceleration_rejection_threshold: 1.0e+9  # Mahalanobis gate of the acceleration part [sigma], 0.1..1e9, default 1e9 (off)
   remove_gravitational_acceleration: false  # IMU: subtract gravity using the message orientation [bool], default true
   timeout: 0.1                          # timed out (diagnostic ERROR) after this long without accepted data [s], 0.001..1e4, default 0.5
   max_age: 1.0                          # data older than the newest stamp by more than this are stale [s], 0.001..1e4, default 1.0
@@ -77,9 +77,9 @@ gps0:                         # unused
   use_in_local: false                   # fused by the local (odom) filter [bool], default true
   use_in_global: true                   # fused by the global (map) filter [bool], default true
   covariance_override: [0, 0, 0,  0, 0, 0,  0, 0, 0,  0, 0, 0,  0, 0, 0]  # variance used instead of the message's when > 0 [unit^2], 0..1e6 each, default all 0 (use the message)
-  pose_rejection_threshold: 1.0e9       # Mahalanobis gate of the pose part [sigma], 0.1..1e9, default 1e9 (off)
-  twist_rejection_threshold: 1.0e9      # Mahalanobis gate of the twist part [sigma], 0.1..1e9, default 1e9 (off)
-  acceleration_rejection_threshold: 1.0e9  # Mahalanobis gate of the acceleration part [sigma], 0.1..1e9, default 1e9 (off)
+  pose_rejection_threshold: 1.0e+9       # Mahalanobis gate of the pose part [sigma], 0.1..1e9, default 1e9 (off)
+  twist_rejection_threshold: 1.0e+9      # Mahalanobis gate of the twist part [sigma], 0.1..1e9, default 1e9 (off)
+  acceleration_rejection_threshold: 1.0e+9  # Mahalanobis gate of the acceleration part [sigma], 0.1..1e9, default 1e9 (off)
   remove_gravitational_acceleration: false  # IMU: subtract gravity using the message orientation [bool], default true
   timeout: 0.5                          # timed out (diagnostic ERROR) after this long without accepted data [s], 0.001..1e4, default 0.5
   max_age: 1.0                          # data older than the newest stamp by more than this are stale [s], 0.001..1e4, default 1.0

@@ -11,6 +11,7 @@
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="hardware" value="$(arg hardware)"/>
     <arg name="camera" value="false"/>
+    <arg name="localization" value="false"/>
   </include>
 
   <node pkg="cotton_rover" type="demo_drive" name="demo_drive" required="true" output="screen">

@@ -25,4 +25,6 @@
   </node>
 
   <include file="$(find cotton_rover)/launch/include/drive_odometry.launch"/>
+  <!-- map frame from the first good RTK fix -->
+  <include file="$(find cotton_rover)/launch/include/localization.launch"/>
 </launch>

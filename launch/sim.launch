@@ -8,6 +8,8 @@
   <arg name="scenario" default="paper_field.yaml" doc="file in config/scenarios/"/>
   <arg name="realtime_factor" default="1.0" doc="sim seconds per wall second; 0 = as fast as possible (hardware:=topic only)"/>
   <arg name="camera" default="true" doc="render and publish the stereo pair"/>
+  <arg name="localization" default="true" doc="run the localization node (dual EKF) on the simulated sensors"/>
+  <arg name="datum" default="[31.472985, -83.531228, 110.0, 0.0]" doc="map frame datum for localization: the scenario's field origin (paper_field.yaml)"/>
   <arg name="hardware" default="serial" doc="serial: fake_hardware + bridges over ptys; topic: field_sim's topic adapter"/>
   <arg name="drive_port" default="$(optenv ROS_HOME /tmp)/fake_drive" doc="symlink to the fake drive controller's pty (hardware:=serial)"/>
   <arg name="manipulator_port" default="$(optenv ROS_HOME /tmp)/fake_manipulator" doc="symlink to the fake manipulator controller's pty (hardware:=serial)"/>
@@ -49,4 +51,8 @@
   </node>
 
   <include file="$(find cotton_rover)/launch/include/drive_odometry.launch"/>
+
+  <include if="$(arg localization)" file="$(find cotton_rover)/launch/include/localization.launch">
+    <arg name="datum" value="$(arg datum)"/>
+  </include>
 </launch>

@@ -109,7 +109,7 @@ void DriveLink::onFrame(const protocol::Frame& f, double now) {
     return;
   }
   status_ = driveStatusToSi(s);
-  status_.stamp = now;
+  status_.stamp = clock_.toHost(s.uptime_ms, now);  // when the controller sampled it
   new_status_ = true;
 }
 

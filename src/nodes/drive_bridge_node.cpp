@@ -20,9 +20,11 @@ namespace {
 
 float finiteOrZero(float v) { return std::isfinite(v) ? v : 0.0f; }
 
-cotton_rover::DriveStatus toMsg(const ch::DriveStatusSi& s, double now) {
+cotton_rover::DriveStatus toMsg(const ch::DriveStatusSi& s, double now, bool fresh) {
   cotton_rover::DriveStatus m;
-  m.header.stamp = cn::toRosTime(now);
+  // A status just received carries the controller's sample time (encoder ticks are read then);
+  // a repeated one (link not up) is stamped now.
+  m.header.stamp = cn::toRosTime(fresh && s.valid ? s.stamp : now);
   m.link = cn::toMsg(s.link);
   m.faults = s.faults;
   m.motion_allowed = s.motion_allowed;
@@ -89,9 +91,10 @@ class DriveBridge {
     // A status per firmware status frame; without frames (link not up) at down_status_rate, so
     // FAULT_LINK is visible to every consumer.
     // A link state change is published at once: a fault must not wait for the next tick.
-    if (drive_.takeStatusUpdate() || after != before ||
-        t - last_publish_ >= 1.0 / params_.down_status_rate || t < last_publish_) {
-      status_pub_.publish(toMsg(drive_.status(t), t));
+    const bool fresh = drive_.takeStatusUpdate();
+    if (fresh || after != before || t - last_publish_ >= 1.0 / params_.down_status_rate ||
+        t < last_publish_) {
+      status_pub_.publish(toMsg(drive_.status(t), t, fresh));
       last_publish_ = t;
     }
     updater_.update();

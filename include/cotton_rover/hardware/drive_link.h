@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "cotton_rover/hardware/clock_sync.h"
 #include "cotton_rover/hardware/link.h"
 #include "cotton_rover/protocol/protocol.h"
 
@@ -49,7 +50,7 @@ struct DriveLinkConfig {
 struct DriveStatusSi {
   LinkHealth link;
   bool valid = false;                 ///< a status frame has been received since start
-  double stamp = 0.0;                 ///< receive time of the last status frame [s]
+  double stamp = 0.0;                 ///< host time at which the controller sampled it [s]
   uint16_t faults = 0;                ///< firmware faults | FAULT_LINK (not UP) | bridge BAD_COMMAND
   bool motion_allowed = false;        ///< firmware allows motion and the link is UP
   int32_t encoder_left_ticks = 0;
@@ -108,6 +109,7 @@ class DriveLink {
 
   DriveLinkConfig cfg_;
   Link link_;
+  ClockSync clock_;
   MotionGate gate_;
   protocol::DriveCommand cmd_;  ///< last accepted (wire units)
   bool have_cmd_ = false;
