@@ -16,10 +16,13 @@ find_package(catkin REQUIRED COMPONENTS
   nav_msgs
   rosbag
   roscpp
+  roslib
   sensor_msgs
   std_msgs
+  std_srvs
   tf2
   tf2_ros
+  visualization_msgs
 )
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -51,8 +54,9 @@ catkin_package(
   LIBRARIES ${PROJECT_NAME}_common ${PROJECT_NAME}_config ${PROJECT_NAME}_demo
             ${PROJECT_NAME}_protocol ${PROJECT_NAME}_sim ${PROJECT_NAME}_localization
             ${PROJECT_NAME}_control ${PROJECT_NAME}_hardware ${PROJECT_NAME}_localization_sim
+            ${PROJECT_NAME}_eval
   CATKIN_DEPENDS diagnostic_msgs diagnostic_updater geometry_msgs message_runtime nav_msgs rosbag
-                 roscpp sensor_msgs std_msgs tf2 tf2_ros
+                 roscpp roslib sensor_msgs std_msgs std_srvs tf2 tf2_ros visualization_msgs
   DEPENDS EIGEN3 GeographicLib OpenCV
 )
 
@@ -165,7 +169,22 @@ add_library(${PROJECT_NAME}_control
 )
 target_link_libraries(${PROJECT_NAME}_control ${PROJECT_NAME}_common)
 
+# eval: controller + simulator in lock-step, path-error statistics (scripts/evaluate navigation)
+add_library(${PROJECT_NAME}_eval
+  src/eval/error_stats.cpp
+  src/eval/navigation_run.cpp
+  src/eval/override_reader.cpp
+)
+target_link_libraries(${PROJECT_NAME}_eval ${PROJECT_NAME}_config ${PROJECT_NAME}_control
+  ${PROJECT_NAME}_sim)
+
 # ---------------------------------------------------------------- tools (no roscore)
+# scripts/evaluate navigation: the paper's Table 2 from a lock-step run
+add_executable(evaluate_navigation src/tools/evaluate_navigation.cpp)
+target_link_libraries(evaluate_navigation ${PROJECT_NAME}_config ${PROJECT_NAME}_eval)
+target_compile_definitions(evaluate_navigation PRIVATE
+  COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 # scripts/evaluate localization: the localisation cores over a bag, as fast as they go
 add_executable(evaluate_localization src/tools/evaluate_localization.cpp)
 target_link_libraries(evaluate_localization ${PROJECT_NAME}_localization ${PROJECT_NAME}_config
@@ -177,6 +196,14 @@ target_link_libraries(benchmark_localization ${PROJECT_NAME}_localization_sim
   ${PROJECT_NAME}_config)
 
 # ---------------------------------------------------------------- nodes (thin ROS wrappers)
+add_executable(navigation src/nodes/navigation_node.cpp)
+target_link_libraries(navigation ${PROJECT_NAME}_control ${catkin_LIBRARIES})
+add_dependencies(navigation ${PROJECT_NAME}_generate_messages_cpp)
+
+add_executable(path_recorder src/nodes/path_recorder_node.cpp)
+target_link_libraries(path_recorder ${PROJECT_NAME}_control ${catkin_LIBRARIES})
+add_dependencies(path_recorder ${PROJECT_NAME}_generate_messages_cpp)
+
 add_executable(localization src/nodes/localization_node.cpp)
 target_link_libraries(localization ${PROJECT_NAME}_localization ${PROJECT_NAME}_common
   ${catkin_LIBRARIES})
@@ -213,7 +240,7 @@ add_dependencies(demo_drive ${PROJECT_NAME}_generate_messages_cpp)
 
 # ---------------------------------------------------------------- install
 install(TARGETS ${PROJECT_NAME}_common ${PROJECT_NAME}_config ${PROJECT_NAME}_control
-                ${PROJECT_NAME}_demo ${PROJECT_NAME}_firmware_logic ${PROJECT_NAME}_hardware
+                ${PROJECT_NAME}_demo ${PROJECT_NAME}_eval ${PROJECT_NAME}_firmware_logic ${PROJECT_NAME}_hardware
                 ${PROJECT_NAME}_hardware_sim ${PROJECT_NAME}_localization
                 ${PROJECT_NAME}_localization_sim ${PROJECT_NAME}_protocol
                 ${PROJECT_NAME}_sim
@@ -222,7 +249,8 @@ install(TARGETS ${PROJECT_NAME}_common ${PROJECT_NAME}_config ${PROJECT_NAME}_co
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
 )
 install(TARGETS benchmark_localization benchmark_sim demo_drive drive_bridge evaluate_localization
-                fake_hardware field_sim localization manipulator_bridge wheel_odometry
+                evaluate_navigation fake_hardware field_sim localization manipulator_bridge
+                navigation path_recorder wheel_odometry
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 install(DIRECTORY include/${PROJECT_NAME}/
@@ -332,6 +360,19 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_localization_sim PRIVATE
     COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+  catkin_add_gtest(test_eval
+    test/unit/test_eval_navigation.cpp
+  )
+  target_link_libraries(test_eval ${PROJECT_NAME}_config ${PROJECT_NAME}_eval GTest::gtest_main)
+  target_compile_definitions(test_eval PRIVATE COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+  catkin_add_gtest(test_navigation_conversions
+    test/unit/test_navigation_conversions.cpp
+  )
+  target_link_libraries(test_navigation_conversions ${PROJECT_NAME}_control ${catkin_LIBRARIES}
+    GTest::gtest_main)
+  add_dependencies(test_navigation_conversions ${PROJECT_NAME}_generate_messages_cpp)
+
   catkin_add_gtest(test_control
     test/unit/test_control_navigator.cpp
     test/unit/test_control_path.cpp
@@ -361,6 +402,12 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_localization_sim_node ${catkin_LIBRARIES})
   add_dependencies(test_localization_sim_node ${PROJECT_NAME}_generate_messages_cpp localization
     drive_bridge fake_hardware field_sim manipulator_bridge wheel_odometry)
+
+  add_rostest_gtest(test_navigation_sim test/rostest/navigation_sim.test
+    test/rostest/test_navigation_sim.cpp)
+  target_link_libraries(test_navigation_sim ${catkin_LIBRARIES})
+  add_dependencies(test_navigation_sim ${PROJECT_NAME}_generate_messages_cpp drive_bridge
+    fake_hardware manipulator_bridge navigation wheel_odometry)
 
   add_rostest_gtest(test_replay_bag test/rostest/replay_bag.test test/rostest/test_replay_bag.cpp)
   target_link_libraries(test_replay_bag ${catkin_LIBRARIES})

@@ -4,7 +4,8 @@
 # docs/steering.md explains the controller and every parameter.
 update_rate: 20.0                  # control loop and speed PID rate [Hz], 1.0..200.0, default 20.0
 path_source: "file"                # follow path_file, or a path generated from `field`, one of file | field, default file
-path_file: "paths/paper_field.path" # path file; relative paths are under the package config/, non-empty text, default paths/paper_field.path
+path_file: "paths/paper_field_wide_turn.path" # path file; relative paths are under the package config/, non-empty text, default paths/paper_field.path (paper_field_wide_turn.path: the same field with 3.0 m turns, drivable on the wet headland)
+pose_topic: "ground_truth/odom"     # nav_msgs/Odometry pose of base_link in map (ground_truth/odom until localisation runs, then /odometry/global), non-empty text, default ground_truth/odom
 field:
   row_count: 2                     # number of rows to drive [rows], 1..1000, default 2
   row_length: 18.5                 # row length (paper: 18.5) [m], 0.5..2000.0, default 18.5
@@ -12,10 +13,13 @@ field:
   heading: 0.0                     # direction of the first row, map frame [rad], -3.1416..3.1416, default 0.0
   origin_x: 0.0                    # start of the first row, map x [m], -1000000.0..1000000.0, default 0.0
   origin_y: 0.0                    # start of the first row, map y [m], -1000000.0..1000000.0, default 0.0
-  first_turn: "left"               # side the following rows lie on, one of left | right, default left
-  turn_radius: 2.6                 # headland arc radius; must be >= r_min = Lf cot(max_articulation / 2) [m], 0.5..50.0, default 2.6
+  first_turn: "right"              # side the following rows lie on, one of left | right, default left (right: the simulator puts row i to the right of row 0)
+  turn_radius: 3.0                 # headland arc radius; must be >= r_min = Lf cot(max_articulation / 2) [m], 0.5..50.0, default 2.6 (3.0: r_min / (1 - slip_yaw) on the wet headland is 2.93 m)
   headland_straight: 1.0           # straight run out of and into each row, part of the headland segment [m], 0.0..50.0, default 1.0
   point_spacing: 0.1               # distance between path points [m], 0.02..2.0, default 0.1
+encoder:
+  ticks_per_revolution: 4096       # encoder counts per wheel revolution (x4 quadrature of 1024 pulses) [counts/rev], 1.0..1000000.0, default 4096
+  wheel_circumference: 1.9151      # front wheel rolling circumference (paper: 1.9151) [m], 0.1..10.0, default 1.9151
 geometry:
   front_length: 0.91               # front axle to articulation joint [m], 0.1..5.0, default 0.91
   rear_length: 0.91                # articulation joint to rear axle [m], 0.1..5.0, default 0.91
@@ -36,7 +40,7 @@ pursuit:
   acquire_distance: 3.0            # farthest the rover may be from the path when following starts [m], 0.1..100.0, default 3.0
   acquire_heading: 1.5708          # at start only path parts within this heading difference are considered [rad], 0.1..3.1416, default 1.5708
   articulation_rate: 0.15          # modelled articulation swing rate (prediction, speed limit) [rad/s], 0.005..5.0, default 0.15
-  prediction_time: 0.5             # actuator delay the pose is predicted over; 0 = no prediction [s], 0.0..5.0, default 0.5
+  prediction_time: 0.0             # actuator delay the pose is predicted over; 0 = no prediction [s], 0.0..5.0, default 0.5 (0: on the simulator 0.5 s makes the relays chatter at the steering rate, docs/steering.md "Evaluation")
 speed:
   cruise_speed: 0.4                # speed on straight path [m/s], 0.01..3.0, default 0.4
   turn_speed: 0.2                  # speed at the curvature of the articulation limit [m/s], 0.01..3.0, default 0.2

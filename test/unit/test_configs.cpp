@@ -48,6 +48,7 @@ checkers() {
           {"localization_jackal.yaml", checkFile<cotton_rover::localization::LocalizationParams>},
           {"manipulator_bridge.yaml", checkFile<cotton_rover::hardware::ManipulatorBridgeParams>},
           {"navigation.yaml", checkFile<cotton_rover::control::NavigationConfig>},
+          {"path_recorder.yaml", checkFile<cotton_rover::control::PathRecorderConfig>},
           {"wheel_odometry.yaml", checkFile<cr::WheelOdometryParams>},
       };
   return table;

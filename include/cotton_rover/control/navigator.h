@@ -71,12 +71,36 @@ struct NavigatorParams {
   std::vector<std::string> validate() const { return common::validateParams(*this); }
 };
 
+/// Encoder calibration the navigation node turns DriveStatus ticks into the odometer with
+/// (group "encoder" of config/navigation.yaml; same values as config/wheel_odometry.yaml).
+struct EncoderParams {
+  double ticks_per_revolution = 4096.0;  ///< counts per wheel revolution (4 x 1024 pulses)
+  double wheel_circumference = 1.9151;   ///< [m] (paper)
+
+  template <class V>
+  void visit(V& v) {
+    v.number("ticks_per_revolution", ticks_per_revolution, 1.0, 1e6, "counts/rev",
+             "encoder counts per wheel revolution (x4 quadrature of 1024 pulses)");
+    v.number("wheel_circumference", wheel_circumference, 0.1, 10.0, "m",
+             "front wheel rolling circumference (paper: 1.9151)");
+  }
+  std::vector<std::string> validate() const { return common::validateParams(*this); }
+
+  /// Odometer [m] from the two front wheels' cumulative counts (their mean).
+  double odometer(int32_t left_ticks, int32_t right_ticks) const {
+    return 0.5 * (static_cast<double>(left_ticks) + static_cast<double>(right_ticks)) /
+           ticks_per_revolution * wheel_circumference;
+  }
+};
+
 /// Everything in config/navigation.yaml (the navigation node's private parameters).
 struct NavigationConfig {
   double update_rate = 20.0;              ///< node loop and speed PID rate [Hz]
   std::string path_source = "file";       ///< file | field
   std::string path_file = "paths/paper_field.path";  ///< relative to the package's config/
+  std::string pose_topic = "ground_truth/odom";  ///< nav_msgs/Odometry of base_link in map
   FieldDescription field;                 ///< used when path_source = field
+  EncoderParams encoder;                  ///< DriveStatus ticks -> odometer
   NavigatorParams navigator;              ///< flattened into the top level
 
   template <class V>
@@ -85,7 +109,11 @@ struct NavigationConfig {
     v.text("path_source", path_source, {"file", "field"},
            "follow path_file, or a path generated from `field`");
     v.text("path_file", path_file, {}, "path file; relative paths are under the package config/");
+    v.text("pose_topic", pose_topic, {},
+           "nav_msgs/Odometry pose of base_link in map (ground_truth/odom until localisation "
+           "runs, then /odometry/global)");
     v.group("field", field);
+    v.group("encoder", encoder);
     navigator.visit(v);
   }
   std::vector<std::string> validate() const { return common::validateParams(*this); }

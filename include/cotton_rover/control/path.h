@@ -156,6 +156,30 @@ struct PathRecorderParams {
   std::vector<std::string> validate() const { return common::validateParams(*this); }
 };
 
+/// Everything in config/path_recorder.yaml (the path_recorder node's private parameters).
+struct PathRecorderConfig {
+  PathRecorderParams recorder;               ///< flattened into the top level
+  std::string output_file = "recorded.path"; ///< relative to the node's working directory
+  std::string pose_topic = "ground_truth/odom";  ///< nav_msgs/Odometry of base_link in map
+  std::string fix_topic = "/gps/fix";        ///< sensor_msgs/NavSatFix for lat/lon/alt
+  double fix_timeout = 0.5;                  ///< a fix older than this is not attached [s]
+  std::string frame_id = "map";              ///< frame written into the file and checked
+
+  template <class V>
+  void visit(V& v) {
+    recorder.visit(v);
+    v.text("output_file", output_file, {},
+           "path file written on ~save and at shutdown; relative paths are under the node's "
+           "working directory (~/.ros under roslaunch)");
+    v.text("pose_topic", pose_topic, {}, "nav_msgs/Odometry pose of base_link in map");
+    v.text("fix_topic", fix_topic, {}, "sensor_msgs/NavSatFix attached as lat/lon/alt");
+    v.number("fix_timeout", fix_timeout, 0.01, 10.0, "s",
+             "a fix older than this when a pose is kept is not attached");
+    v.text("frame_id", frame_id, {}, "map frame of the poses (written as # frame:)");
+  }
+  std::vector<std::string> validate() const { return common::validateParams(*this); }
+};
+
 /// Decimates a stream of poses (time-stamped, map x/y plus optional lat/lon/alt) into a path.
 class PathRecorder {
  public:

@@ -1,0 +1,109 @@
+#pragma once
+/// @file navigation_run.h
+/// Controller + simulator in lock-step, faster than real time, no ROS: the navigation core
+/// (control::Navigator) drives the simulated rover (sim::World) along a path, and the true
+/// base_link's closest distance to the path is collected per control step for the paper's
+/// Table 2 (error_stats.h).  Used by `evaluate_navigation`, its tests and the demo.
+///
+/// The path error is the paper's: the closest distance of the true base_link to the prescribed
+/// path.  The closest point is tracked along the path (a window of 1 m behind and 3 m ahead of
+/// the last one, as the controller does), so a rover swinging over the neighbouring row is
+/// measured against the row it follows, not the one it is over; `global_error` is the distance
+/// to any part of the path.  Steps before the rover reaches the path start (it starts on the
+/// extension of the first row) and after the path end are not counted.
+///
+/// Each control period (1 / update_rate): drain the drive status (the latest one: encoder speed,
+/// odometer = mean of both wheels' ticks, measured articulation, faults), read the pose (ground
+/// truth, optionally with Gaussian noise: localisation is not wired in yet), run
+/// Navigator::update, send its DriveCommand to the world, advance the world by one period.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cotton_rover/control/navigator.h"
+#include "cotton_rover/control/path.h"
+#include "cotton_rover/eval/error_stats.h"
+#include "cotton_rover/sim/world.h"
+
+namespace cotton_rover {
+namespace eval {
+
+/// Field description of the simulated rows (start, heading, spacing; row i lies to the right of
+/// row 0 in the simulator) with the turn settings (radius, headland straight, point spacing) of
+/// `nav.field`.
+control::FieldDescription fieldFromScenario(const sim::WorldParams& world,
+                                            const control::NavigationConfig& nav);
+
+/// Serpentine path over the simulated rows (fieldFromScenario + generateFieldPath).  Throws
+/// control::PathError when the turn radius is below r_min.
+control::Path pathForScenario(const sim::WorldParams& world, const control::NavigationConfig& nav);
+
+/// Why `path` does not fit the scenario (empty = it fits): its k-th row segment must lie on the
+/// simulated row k (within `tolerance` [m]) and run its length, the row counts must agree, and the
+/// start pose must be within `acquire_distance` of the path and aligned with its first segment.
+std::vector<std::string> checkPathAgainstScenario(const control::Path& path,
+                                                  const sim::WorldParams& world,
+                                                  const control::NavigationConfig& nav,
+                                                  double tolerance = 0.05);
+
+/// Options of one run.
+struct RunOptions {
+  double timeout = 900.0;         ///< give up after this much simulated time [s]
+  double pose_noise = 0.0;        ///< std of the position noise on the pose fed to the navigator [m]
+  double pose_noise_yaw = 0.0;    ///< std of the yaw noise [rad]
+  uint64_t noise_seed = 1;        ///< seed of the pose noise
+  double max_speed = 0.0;         ///< follow(max_speed); 0 = the configured cruise speed
+  bool keep_trace = true;         ///< keep one TraceRow per control step
+};
+
+/// One control step, for CSV output and plots.
+struct TraceRow {
+  double time = 0.0;
+  double x = 0.0, y = 0.0, yaw = 0.0;  ///< true base_link [m, rad]
+  double articulation = 0.0;           ///< true [rad]
+  double speed = 0.0;                  ///< true ground speed [m/s]
+  double encoder_speed = 0.0;          ///< DriveStatus speed [m/s]
+  double articulation_command = 0.0;   ///< [rad]
+  double swashplate = 0.0;             ///< commanded [-1, 1]
+  double speed_setpoint = 0.0;         ///< [m/s]
+  double lookahead = 0.0;              ///< [m]
+  double cross_track = 0.0;            ///< navigator's signed cross-track error [m]
+  double error = 0.0;                  ///< true closest distance to the path (tracked window) [m]
+  double global_error = 0.0;           ///< true closest distance to any part of the path [m]
+  double along = 0.0;                  ///< true tracked arc length [m]
+  int segment_index = 0;
+  bool sampled = false;                ///< counted in the statistics
+  std::string state;                   ///< navigator state
+  std::string ground_zone;             ///< simulator ground zone ("" = default)
+};
+
+/// Result of one run.
+struct RunResult {
+  bool finished = false;          ///< navigator reached FINISHED
+  std::string final_state;        ///< navigator state at the end
+  std::string message;            ///< navigator message (fault reason, "end of path reached")
+  double duration = 0.0;          ///< simulated time from follow to the end [s]
+  double distance = 0.0;          ///< true distance driven by base_link [m]
+  double encoder_distance = 0.0;  ///< odometer at the end [m]
+  double path_length = 0.0;       ///< [m]
+  size_t steps = 0;               ///< control steps
+  size_t before_start = 0;        ///< steps not counted: rover not yet at the path start
+  size_t after_end = 0;           ///< steps not counted: rover past the path end
+  double wall_seconds = 0.0;      ///< CPU time of the run
+  std::vector<ErrorSample> samples;   ///< counted steps
+  std::vector<SegmentStats> table;    ///< segmentTable(samples, path)
+  std::vector<TraceRow> trace;
+};
+
+/// Run the navigator on `path` in a world built from `world` until FINISHED, FAULT or the
+/// timeout.  Throws std::invalid_argument for invalid parameters or a path the navigator refuses.
+RunResult runNavigation(const sim::WorldParams& world, const control::NavigationConfig& nav,
+                        std::shared_ptr<const control::Path> path, const RunOptions& options);
+
+/// Stats of `label` in `table` (zeros when absent).
+ErrorStats tableEntry(const std::vector<SegmentStats>& table, const std::string& label);
+
+}  // namespace eval
+}  // namespace cotton_rover

@@ -1,0 +1,564 @@
+// evaluate navigation: the navigation core (modified pure pursuit + speed PID) and the field
+// simulator in lock-step, faster than real time, no ROS; prints the seed paper's Table 2 layout
+// (absolute path error: mean, median, std, min, max; overall, 1st row, turning, 2nd row) next to
+// the paper's figures, or the paper's preliminary experiment (--table prelim).
+//
+//   evaluate_navigation [--scenario FILE] [--config FILE] [--set key=value]... [--json OUT]
+//       [--csv OUT] [--path auto|config|scenario|FILE] [--pose-noise M] [--pose-noise-yaw RAD]
+//       [--timeout S] [--table table2|prelim]
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <sys/stat.h>
+#include <vector>
+
+#include "cotton_rover/common/yaml_param_reader.h"
+#include "cotton_rover/control/path.h"
+#include "cotton_rover/eval/error_stats.h"
+#include "cotton_rover/eval/navigation_run.h"
+#include "cotton_rover/eval/override_reader.h"
+
+namespace cc = cotton_rover::control;
+namespace cm = cotton_rover::common;
+namespace ev = cotton_rover::eval;
+namespace cs = cotton_rover::sim;
+
+namespace {
+
+int usage(const std::string& error) {
+  if (!error.empty()) std::cerr << "evaluate navigation: " << error << "\n";
+  std::cerr
+      << "usage: evaluate navigation [--scenario FILE] [--config FILE] [--set key=value]...\n"
+         "         [--json OUT] [--csv OUT] [--path auto|config|scenario|FILE]\n"
+         "         [--pose-noise M] [--pose-noise-yaw RAD] [--timeout S] [--table table2|prelim]\n"
+         "         [--save-path FILE]\n"
+         "  --scenario  simulator scenario (default config/scenarios/paper_field.yaml)\n"
+         "  --config    navigation parameters (default config/navigation.yaml)\n"
+         "  --set       override a key by its YAML path: navigation keys (steering_rate=10,\n"
+         "              pursuit/path_error_gain=0) and scenario keys (scenario/ground_zones/1/\n"
+         "              ground/slip_lateral=0); unprefixed keys apply to whichever declares them,\n"
+         "              navigation/... and scenario/... to one only\n"
+         "  --path      auto (default): the config's path when it lies on the simulated rows,\n"
+         "              else one generated from them; config; scenario; or a path file\n"
+         "  --save-path write the path followed (e.g. one generated from the scenario's rows)\n"
+         "  --table     table2 (default): one run, the paper's Table 2 layout;\n"
+         "              prelim: the paper's preliminary experiment, one row per case\n";
+  return 2;
+}
+
+bool exists(const std::string& f) {
+  struct stat st;
+  return stat(f.c_str(), &st) == 0;
+}
+
+/// A default relative to the working directory, else to the source tree.
+std::string defaultFile(const std::string& rel) {
+#ifdef COTTON_ROVER_SOURCE_DIR
+  if (!exists(rel) && exists(std::string(COTTON_ROVER_SOURCE_DIR) + "/" + rel))
+    return std::string(COTTON_ROVER_SOURCE_DIR) + "/" + rel;
+#endif
+  return rel;
+}
+
+std::string dirName(const std::string& f) {
+  const size_t slash = f.find_last_of('/');
+  return slash == std::string::npos ? "." : f.substr(0, slash);
+}
+
+// The paper's Table 2, "Overall Performance" (three runs over two 18.5 m rows) [m].
+struct PaperFigures {
+  const char* label;
+  double mean, median, std, min, max;
+};
+const PaperFigures kPaper[] = {
+    {"overall", 0.189, 0.172, 0.137, 0.001, 0.986},
+    {"row_1", 0.141, 0.138, 0.082, 0.001, 0.419},
+    {"turn_1", 0.233, 0.180, 0.215, 0.002, 0.986},
+    {"row_2", 0.194, 0.193, 0.075, 0.002, 0.450},
+};
+
+std::string columnTitle(const std::string& label) {
+  if (label == "overall") return "Overall";
+  if (label == "row_1") return "1st Row";
+  if (label == "row_2") return "2nd Row";
+  if (label == "turn_1") return "Turning";
+  return label;
+}
+
+/// Everything one run needs, loaded with the overrides.
+struct Setup {
+  cs::WorldParams world;
+  cc::NavigationConfig nav;
+  std::shared_ptr<const cc::Path> path;
+  std::string path_description;
+  std::vector<std::string> path_warnings;
+};
+
+/// Load scenario + config with the overrides and build the path; false and `error` on failure.
+bool load(const std::string& scenario, const std::string& config,
+          const std::vector<std::string>& sets, const std::string& path_choice, Setup& out,
+          std::string& error) {
+  std::map<std::string, std::string> nav_over, scen_over;
+  std::map<std::string, std::string> all;
+  for (const auto& s : sets) {
+    std::map<std::string, std::string> one;
+    if (!ev::parseOverride(s, one, error)) return false;
+    const auto& [key, value] = *one.begin();
+    all[key] = value;
+    if (key.rfind("scenario/", 0) == 0) {
+      scen_over[key.substr(9)] = value;
+    } else if (key.rfind("navigation/", 0) == 0) {
+      nav_over[key.substr(11)] = value;
+    } else {
+      nav_over[key] = value;
+      scen_over[key] = value;
+    }
+  }
+  std::vector<std::string> errors;
+  try {
+    const auto nav_file = cm::YamlParamReader::fromFile(config);
+    ev::OverrideReader nav_reader(nav_file, nav_over);
+    auto e = cm::loadParams(nav_reader, out.nav);
+    errors.insert(errors.end(), nav_reader.errors().begin(), nav_reader.errors().end());
+    errors.insert(errors.end(), e.begin(), e.end());
+
+    const auto scen_file = cm::YamlParamReader::fromFile(scenario);
+    ev::OverrideReader scen_reader(scen_file, scen_over);
+    e = cs::loadWorldParams(scen_reader, out.world);
+    errors.insert(errors.end(), scen_reader.errors().begin(), scen_reader.errors().end());
+    errors.insert(errors.end(), e.begin(), e.end());
+
+    for (const auto& [key, value] : all) {
+      bool used = false;
+      if (key.rfind("scenario/", 0) == 0) used = scen_reader.used().count(key.substr(9)) > 0;
+      else if (key.rfind("navigation/", 0) == 0) used = nav_reader.used().count(key.substr(11)) > 0;
+      else used = nav_reader.used().count(key) || scen_reader.used().count(key);
+      if (!used)
+        errors.push_back("--set " + key + "=" + value +
+                         ": no such key in the navigation config or the scenario");
+    }
+  } catch (const std::exception& ex) {
+    error = ex.what();
+    return false;
+  }
+  if (!errors.empty()) {
+    error = "bad parameters:\n" + cm::joinErrors(errors);
+    return false;
+  }
+  out.world.camera.enabled = false;  // no images needed: runs far faster than real time
+
+  try {
+    const auto from_config = [&]() -> cc::Path {
+      if (out.nav.path_source == "field")
+        return cc::generateFieldPath(out.nav.field, out.nav.navigator.geometry,
+                                     out.nav.navigator.path.curvature_window);
+      std::string f = out.nav.path_file;
+      if (!f.empty() && f[0] != '/') f = dirName(config) + "/" + f;
+      return cc::loadPath(f, out.nav.navigator.geometry, out.nav.navigator.path);
+    };
+    const std::string config_name =
+        out.nav.path_source == "field" ? "config field/* (generated)" : out.nav.path_file;
+    if (path_choice == "config") {
+      out.path = std::make_shared<cc::Path>(from_config());
+      out.path_description = config_name;
+    } else if (path_choice == "scenario") {
+      out.path = std::make_shared<cc::Path>(ev::pathForScenario(out.world, out.nav));
+      out.path_description = "generated from the scenario's rows";
+    } else if (path_choice == "auto") {
+      auto p = std::make_shared<cc::Path>(from_config());
+      const auto problems = ev::checkPathAgainstScenario(*p, out.world, out.nav);
+      if (problems.empty()) {
+        out.path = p;
+        out.path_description = config_name + " (matches the simulated rows)";
+      } else {
+        out.path = std::make_shared<cc::Path>(ev::pathForScenario(out.world, out.nav));
+        out.path_description = "generated from the scenario's rows (" + config_name +
+                               " does not match them: " + problems.front() + ")";
+      }
+    } else {
+      out.path = std::make_shared<cc::Path>(
+          cc::loadPath(path_choice, out.nav.navigator.geometry, out.nav.navigator.path));
+      out.path_description = path_choice;
+    }
+  } catch (const std::exception& ex) {
+    error = std::string("path: ") + ex.what();
+    return false;
+  }
+  out.path_warnings = ev::checkPathAgainstScenario(*out.path, out.world, out.nav);
+  return true;
+}
+
+std::string jsonString(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\', o += c;
+    else if (c == '\n') o += "\\n";
+    else if (static_cast<unsigned char>(c) < 0x20) o += ' ';
+    else o += c;
+  }
+  return o + "\"";
+}
+
+std::string jsonStats(const ev::ErrorStats& s) {
+  std::ostringstream o;
+  o.precision(6);
+  o << "{\"mean\": " << s.mean << ", \"median\": " << s.median << ", \"std\": " << s.std
+    << ", \"min\": " << s.min << ", \"max\": " << s.max << ", \"count\": " << s.count << "}";
+  return o.str();
+}
+
+/// Articulation direction reversals per 10 m on the rows (oscillation; 0.02 rad hysteresis).
+double rowReversalsPer10m(const ev::RunResult& r, const cc::Path& path) {
+  int reversals = 0;
+  double dist = 0.0;
+  int dir = 0;
+  double extreme = 0.0;
+  bool have = false;
+  double last_x = 0.0, last_y = 0.0;
+  for (const auto& t : r.trace) {
+    const bool on_row = t.sampled &&
+                        path.point(path.segmentAt(t.along)).segment_type == cc::SegmentType::kRow;
+    if (!on_row) {
+      have = false;
+      dir = 0;
+      continue;
+    }
+    if (have) dist += std::hypot(t.x - last_x, t.y - last_y);
+    last_x = t.x;
+    last_y = t.y;
+    if (!have) {
+      extreme = t.articulation;
+      have = true;
+      continue;
+    }
+    const double a = t.articulation;
+    if (dir == 0) {
+      if (a > extreme + 0.02) dir = 1, extreme = a;
+      else if (a < extreme - 0.02) dir = -1, extreme = a;
+    } else if (dir > 0) {
+      if (a > extreme) extreme = a;
+      else if (a < extreme - 0.02) ++reversals, dir = -1, extreme = a;
+    } else {
+      if (a < extreme) extreme = a;
+      else if (a > extreme + 0.02) ++reversals, dir = 1, extreme = a;
+    }
+  }
+  return dist > 1.0 ? 10.0 * reversals / dist : 0.0;
+}
+
+/// All row samples together (both rows).
+ev::ErrorStats rowStats(const ev::RunResult& r) {
+  std::vector<double> v;
+  for (const auto& s : r.samples)
+    if (s.segment_type == cc::SegmentType::kRow) v.push_back(s.error);
+  return ev::computeStats(v);
+}
+
+void printTable2(const Setup& s, const ev::RunResult& r, const std::string& scenario,
+                 const ev::RunOptions& opt, const std::vector<std::string>& sets) {
+  std::printf("evaluate navigation: %s, seed %d, %s\n", scenario.c_str(), s.world.seed,
+              s.world.ground_zones.empty() ? "no ground zones" : "ground zones on");
+  for (const auto& z : s.world.ground_zones)
+    std::printf("  zone %-26s slip long %.2f, lateral %.2f, yaw %.2f\n", z.name.c_str(),
+                z.ground.slip_longitudinal, z.ground.slip_lateral, z.ground.slip_yaw);
+  std::printf("path: %s, %zu points, %.2f m\n", s.path_description.c_str(), s.path->size(),
+              s.path->length());
+  for (const auto& w : s.path_warnings) std::printf("  WARNING: %s\n", w.c_str());
+  if (!sets.empty()) {
+    std::printf("overrides:");
+    for (const auto& x : sets) std::printf(" %s", x.c_str());
+    std::printf("\n");
+  }
+  const auto& p = s.nav.navigator;
+  std::printf("controller: steering %.1f Hz, loop %.0f Hz, L = clamp(%.2f + %.2f v, %.2f, %.2f) m, "
+              "K = %.2f, prediction %.2f s, cruise %.2f m/s\n",
+              p.steering_rate, s.nav.update_rate, p.pursuit.lookahead_base,
+              p.pursuit.lookahead_gain, p.pursuit.lookahead_min, p.pursuit.lookahead_max,
+              p.pursuit.path_error_gain, p.pursuit.prediction_time, p.speed.cruise_speed);
+  if (opt.pose_noise > 0.0 || opt.pose_noise_yaw > 0.0)
+    std::printf("pose: simulator ground truth + Gaussian noise (sigma %.3f m, %.4f rad); "
+                "localisation is not wired into the evaluation yet\n",
+                opt.pose_noise, opt.pose_noise_yaw);
+  else
+    std::printf("pose: simulator ground truth, no noise; localisation is not wired into the "
+                "evaluation yet\n");
+  std::printf("result: %s (%s) after %.1f s simulated, %.1f m driven (encoders %.1f m), "
+              "%.2f s CPU (%.0fx real time)\n",
+              r.finished ? "FINISHED" : r.final_state.c_str(), r.message.c_str(), r.duration,
+              r.distance, r.encoder_distance, r.wall_seconds,
+              r.wall_seconds > 0 ? r.duration / r.wall_seconds : 0.0);
+  std::printf("\nabsolute path error [m] = closest distance of the true base_link to the path "
+              "(near the point it follows), one sample per control step (%.0f Hz); %zu samples (%zu before the path start, "
+              "%zu past its end not counted)\n\n",
+              s.nav.update_rate, r.samples.size(), r.before_start, r.after_end);
+  std::vector<std::string> labels;
+  for (const auto& e : r.table) labels.push_back(e.label);
+  std::printf("%-9s", "(metres)");
+  for (const auto& l : labels) std::printf(" %9s", columnTitle(l).c_str());
+  std::printf("   | paper:  Overall   1st Row   Turning   2nd Row\n");
+  const char* names[] = {"Mean", "Median", "Std Dev", "Minimum", "Maximum"};
+  for (int k = 0; k < 5; ++k) {
+    std::printf("%-9s", names[k]);
+    for (const auto& e : r.table) {
+      const double v[] = {e.stats.mean, e.stats.median, e.stats.std, e.stats.min, e.stats.max};
+      std::printf(" %9.3f", v[k]);
+    }
+    std::printf("   |       ");
+    for (const auto& pf : kPaper) {
+      const double v[] = {pf.mean, pf.median, pf.std, pf.min, pf.max};
+      std::printf(" %9.3f", v[k]);
+    }
+    std::printf("\n");
+  }
+  std::printf("%-9s", "Samples");
+  for (const auto& e : r.table) std::printf(" %9zu", e.stats.count);
+  std::printf("\n");
+  std::vector<double> global;
+  for (const auto& e : r.samples) global.push_back(e.global_error);
+  const ev::ErrorStats g = ev::computeStats(global);
+  std::printf("distance to any part of the path instead (may jump to the other row): mean %.3f, "
+              "max %.3f\n", g.mean, g.max);
+  std::printf("articulation direction reversals on the rows (0.02 rad hysteresis): %.1f per "
+              "10 m (relay chatter; 0 on a quiet straight)\n", rowReversalsPer10m(r, *s.path));
+  const ev::ErrorStats rows = rowStats(r);
+  std::printf("\ntargets (issue 6): row mean %.3f m (<= 0.05: %s), overall max %.3f m "
+              "(<= 0.25: %s)\n",
+              rows.mean, rows.mean <= 0.05 ? "met" : "MISSED",
+              ev::tableEntry(r.table, "overall").max,
+              ev::tableEntry(r.table, "overall").max <= 0.25 ? "met" : "MISSED");
+}
+
+bool writeJson(const std::string& file, const Setup& s, const ev::RunResult& r,
+               const std::string& scenario, const std::string& config, const ev::RunOptions& opt,
+               const std::vector<std::string>& sets) {
+  std::ofstream o(file);
+  if (!o) return false;
+  o.precision(6);
+  o << "{\n  \"scenario\": " << jsonString(scenario) << ",\n  \"config\": "
+    << jsonString(config) << ",\n  \"overrides\": [";
+  for (size_t i = 0; i < sets.size(); ++i) o << (i ? ", " : "") << jsonString(sets[i]);
+  o << "],\n  \"path\": " << jsonString(s.path_description) << ",\n  \"path_length\": "
+    << r.path_length << ",\n  \"pose_source\": \"ground_truth\",\n  \"pose_noise\": "
+    << opt.pose_noise << ",\n  \"localization\": false,\n  \"finished\": "
+    << (r.finished ? "true" : "false") << ",\n  \"final_state\": " << jsonString(r.final_state)
+    << ",\n  \"message\": " << jsonString(r.message) << ",\n  \"duration\": " << r.duration
+    << ",\n  \"distance\": " << r.distance << ",\n  \"encoder_distance\": "
+    << r.encoder_distance << ",\n  \"cpu_seconds\": " << r.wall_seconds
+    << ",\n  \"segments\": {";
+  for (size_t i = 0; i < r.table.size(); ++i)
+    o << (i ? "," : "") << "\n    " << jsonString(r.table[i].label) << ": "
+      << jsonStats(r.table[i].stats);
+  o << "\n  },\n  \"row_reversals_per_10m\": " << rowReversalsPer10m(r, *s.path)
+    << ",\n  \"rows\": " << jsonStats(rowStats(r)) << ",\n  \"paper\": {";
+  for (size_t i = 0; i < 4; ++i) {
+    ev::ErrorStats p;
+    p.mean = kPaper[i].mean;
+    p.median = kPaper[i].median;
+    p.std = kPaper[i].std;
+    p.min = kPaper[i].min;
+    p.max = kPaper[i].max;
+    o << (i ? "," : "") << "\n    " << jsonString(kPaper[i].label) << ": " << jsonStats(p);
+  }
+  o << "\n  }\n}\n";
+  return static_cast<bool>(o);
+}
+
+bool writeCsv(const std::string& file, const ev::RunResult& r) {
+  std::ofstream o(file);
+  if (!o) return false;
+  o << "time,x,y,yaw,articulation,speed,encoder_speed,articulation_command,swashplate,"
+       "speed_setpoint,lookahead,cross_track,error,global_error,along,segment_index,sampled,state,"
+       "zone\n";
+  o.precision(6);
+  for (const auto& t : r.trace)
+    o << t.time << ',' << t.x << ',' << t.y << ',' << t.yaw << ',' << t.articulation << ','
+      << t.speed << ',' << t.encoder_speed << ',' << t.articulation_command << ','
+      << t.swashplate << ',' << t.speed_setpoint << ',' << t.lookahead << ',' << t.cross_track
+      << ',' << t.error << ',' << t.global_error << ',' << t.along << ',' << t.segment_index << ',' << (t.sampled ? 1 : 0)
+      << ',' << t.state << ',' << t.ground_zone << '\n';
+  return static_cast<bool>(o);
+}
+
+struct PrelimCase {
+  std::string name;
+  std::vector<std::string> sets;
+};
+
+int runPrelim(const std::string& scenario, const std::string& config,
+              const std::vector<std::string>& base_sets, const std::string& path_choice,
+              const ev::RunOptions& opt, const std::string& json) {
+  // The paper's six tests varied the ROS rate (10 vs 3 Hz; Fig. 10 (4) ran at 1 Hz), the
+  // look-ahead (1 vs 3 m) and K (0 vs 1.5).  The look-ahead is fixed here (gain 0).
+  struct Knobs {
+    double rate, L, K;
+  };
+  const std::vector<Knobs> knobs = {{10, 3, 1.5}, {3, 3, 1.5}, {1, 3, 1.5},
+                                    {3, 1, 1.5},  {3, 3, 0},   {10, 1, 0}};
+  const std::vector<std::pair<std::string, std::vector<std::string>>> variants = {
+      {"paper's controller (no prediction, constant 0.4 m/s)",
+       {"pursuit/prediction_time=0", "speed/articulation_rate_limit=false",
+        "speed/turn_speed=0.4"}},
+      {"navigation.yaml as shipped (rate-aware speed profile), only rate, L and K changed", {}},
+  };
+  std::ofstream jo;
+  if (!json.empty()) {
+    jo.open(json);
+    if (!jo) {
+      std::cerr << "evaluate navigation: cannot write " << json << "\n";
+      return 1;
+    }
+    jo << "{\n  \"scenario\": " << jsonString(scenario) << ",\n  \"cases\": [";
+  }
+  bool first_json = true;
+  std::printf("preliminary experiment (paper: 10 Hz vs 3/1 Hz, L = 1 vs 3 m, K = 0 vs 1.5) on "
+              "%s; look-ahead fixed (lookahead_gain 0, base = min = max = L); pose: ground truth "
+              "(localisation not wired in yet)\n",
+              scenario.c_str());
+  if (!base_sets.empty()) {
+    std::printf("overrides:");
+    for (const auto& x : base_sets) std::printf(" %s", x.c_str());
+    std::printf("\n");
+  }
+  for (const auto& [variant, vsets] : variants) {
+    std::printf("\n%s\n", variant.c_str());
+    std::printf("%-7s %-5s %-5s %-9s %7s %9s %9s %9s %9s %9s %9s %8s\n", "rate", "L", "K",
+                "result", "time", "row mean", "row max", "turn mean", "turn max", "all mean",
+                "all max", "rev/10m");
+    for (const auto& k : knobs) {
+      std::vector<std::string> sets = base_sets;
+      sets.insert(sets.end(), vsets.begin(), vsets.end());
+      char b[64];
+      std::snprintf(b, sizeof b, "steering_rate=%g", k.rate);
+      sets.push_back(b);
+      for (const char* key : {"lookahead_base", "lookahead_min", "lookahead_max"}) {
+        std::snprintf(b, sizeof b, "pursuit/%s=%g", key, k.L);
+        sets.push_back(b);
+      }
+      sets.push_back("pursuit/lookahead_gain=0");
+      std::snprintf(b, sizeof b, "pursuit/path_error_gain=%g", k.K);
+      sets.push_back(b);
+      Setup s;
+      std::string error;
+      if (!load(scenario, config, sets, path_choice, s, error)) {
+        std::cerr << "evaluate navigation: " << error << "\n";
+        return 2;
+      }
+      ev::RunOptions o = opt;
+      o.keep_trace = true;
+      ev::RunResult r;
+      try {
+        r = ev::runNavigation(s.world, s.nav, s.path, o);
+      } catch (const std::exception& ex) {
+        std::cerr << "evaluate navigation: " << ex.what() << "\n";
+        return 1;
+      }
+      const ev::ErrorStats rows = rowStats(r);
+      const ev::ErrorStats turn = ev::tableEntry(r.table, "turn_1");
+      const ev::ErrorStats all = ev::tableEntry(r.table, "overall");
+      const double rev = rowReversalsPer10m(r, *s.path);
+      std::printf("%-4g Hz %-5g %-5g %-9s %6.1fs %9.3f %9.3f %9.3f %9.3f %9.3f %9.3f %8.1f\n",
+                  k.rate, k.L, k.K, r.finished ? "finished" : r.final_state.c_str(), r.duration,
+                  rows.mean, rows.max, turn.mean, turn.max, all.mean, all.max, rev);
+      if (!r.finished) std::printf("        (%s)\n", r.message.c_str());
+      if (jo) {
+        jo << (first_json ? "" : ",") << "\n    {\"variant\": " << jsonString(variant)
+           << ", \"steering_rate\": " << k.rate << ", \"lookahead\": " << k.L
+           << ", \"path_error_gain\": " << k.K << ", \"finished\": "
+           << (r.finished ? "true" : "false") << ", \"duration\": " << r.duration
+           << ", \"rows\": " << jsonStats(rows) << ", \"turn_1\": " << jsonStats(turn)
+           << ", \"overall\": " << jsonStats(all) << ", \"row_reversals_per_10m\": " << rev
+           << "}";
+        first_json = false;
+      }
+    }
+  }
+  if (jo) jo << "\n  ]\n}\n";
+  std::printf("\nrev/10m: articulation direction reversals (0.02 rad hysteresis) per 10 m of "
+              "row, a measure of oscillation\n");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string scenario = defaultFile("config/scenarios/paper_field.yaml");
+  std::string config = defaultFile("config/navigation.yaml");
+  std::string json, csv, path_choice = "auto", table = "table2", save_path;
+  std::vector<std::string> sets;
+  ev::RunOptions opt;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](std::string& out) {
+      if (i + 1 >= argc) return false;
+      out = argv[++i];
+      return true;
+    };
+    auto number = [&](double& out) {
+      std::string v;
+      if (!value(v)) return false;
+      char* end = nullptr;
+      out = std::strtod(v.c_str(), &end);
+      return end && *end == '\0' && std::isfinite(out) && out >= 0.0;
+    };
+    std::string v;
+    bool ok = true;
+    if (a == "--scenario") ok = value(scenario);
+    else if (a == "--config") ok = value(config);
+    else if (a == "--json") ok = value(json);
+    else if (a == "--csv") ok = value(csv);
+    else if (a == "--path") ok = value(path_choice);
+    else if (a == "--save-path") ok = value(save_path);
+    else if (a == "--table") ok = value(table) && (table == "table2" || table == "prelim");
+    else if (a == "--set") { ok = value(v); sets.push_back(v); }
+    else if (a == "--pose-noise") ok = number(opt.pose_noise);
+    else if (a == "--pose-noise-yaw") ok = number(opt.pose_noise_yaw);
+    else if (a == "--timeout") ok = number(opt.timeout) && opt.timeout > 0.0;
+    else if (a == "-h" || a == "--help") return usage("");
+    else return usage("unknown argument " + a);
+    if (!ok) return usage(a + " needs a valid value");
+  }
+  if (table == "prelim") return runPrelim(scenario, config, sets, path_choice, opt, json);
+
+  Setup s;
+  std::string error;
+  if (!load(scenario, config, sets, path_choice, s, error)) {
+    std::cerr << "evaluate navigation: " << error << "\n";
+    return 2;
+  }
+  if (!save_path.empty()) {
+    try {
+      cc::Path p = *s.path;
+      p.metadata["frame"] = "map";
+      cc::savePath(save_path, p);
+      std::printf("saved the path (%zu points, %.2f m) to %s\n", p.size(), p.length(),
+                  save_path.c_str());
+    } catch (const std::exception& ex) {
+      std::cerr << "evaluate navigation: " << ex.what() << "\n";
+      return 1;
+    }
+  }
+  opt.keep_trace = true;
+  ev::RunResult r;
+  try {
+    r = ev::runNavigation(s.world, s.nav, s.path, opt);
+  } catch (const std::exception& ex) {
+    std::cerr << "evaluate navigation: " << ex.what() << "\n";
+    return 1;
+  }
+  printTable2(s, r, scenario, opt, sets);
+  if (!json.empty() && !writeJson(json, s, r, scenario, config, opt, sets)) {
+    std::cerr << "evaluate navigation: cannot write " << json << "\n";
+    return 1;
+  }
+  if (!csv.empty() && !writeCsv(csv, r)) {
+    std::cerr << "evaluate navigation: cannot write " << csv << "\n";
+    return 1;
+  }
+  return r.finished ? 0 : 3;
+}
