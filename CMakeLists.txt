@@ -83,8 +83,9 @@ target_link_libraries(${PROJECT_NAME}_config ${PROJECT_NAME}_common ${YAML_CPP_L
 # demo: the end-to-end demo's state machine (scripts/demo)
 add_library(${PROJECT_NAME}_demo
   src/demo/drive_demo.cpp
+  src/demo/navigation_demo.cpp
 )
-target_link_libraries(${PROJECT_NAME}_demo ${PROJECT_NAME}_common)
+target_link_libraries(${PROJECT_NAME}_demo ${PROJECT_NAME}_common ${PROJECT_NAME}_eval)
 
 # sim: the field simulator (field, rover hydraulics, manipulator, sensors, stereo renderer)
 add_library(${PROJECT_NAME}_sim
@@ -234,6 +235,10 @@ add_dependencies(wheel_odometry ${PROJECT_NAME}_generate_messages_cpp)
 add_executable(benchmark_sim test/benchmark/benchmark_sim.cpp)
 target_link_libraries(benchmark_sim ${PROJECT_NAME}_sim)
 
+add_executable(demo_navigation src/nodes/demo_navigation_node.cpp)
+target_link_libraries(demo_navigation ${PROJECT_NAME}_demo ${catkin_LIBRARIES})
+add_dependencies(demo_navigation ${PROJECT_NAME}_generate_messages_cpp)
+
 add_executable(demo_drive src/nodes/demo_drive_node.cpp)
 target_link_libraries(demo_drive ${PROJECT_NAME}_demo ${catkin_LIBRARIES})
 add_dependencies(demo_drive ${PROJECT_NAME}_generate_messages_cpp)
@@ -248,7 +253,8 @@ install(TARGETS ${PROJECT_NAME}_common ${PROJECT_NAME}_config ${PROJECT_NAME}_co
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
 )
-install(TARGETS benchmark_localization benchmark_sim demo_drive drive_bridge evaluate_localization
+install(TARGETS benchmark_localization benchmark_sim demo_drive demo_navigation drive_bridge
+                evaluate_localization
                 evaluate_navigation fake_hardware field_sim localization manipulator_bridge
                 navigation path_recorder wheel_odometry
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}

@@ -273,5 +273,18 @@ NavigatorOutput Navigator::finish(NavigatorOutput out, double speed_cmd, double 
   return out;
 }
 
+std::shared_ptr<const Path> configuredPath(const NavigationConfig& cfg, const std::string& config_dir,
+                                           std::string* description) {
+  if (cfg.path_source == "field") {
+    if (description) *description = "generated from field/*";
+    return std::make_shared<Path>(
+        generateFieldPath(cfg.field, cfg.navigator.geometry, cfg.navigator.path.curvature_window));
+  }
+  std::string file = cfg.path_file;
+  if (!file.empty() && file[0] != '/') file = config_dir + "/" + file;
+  if (description) *description = file;
+  return std::make_shared<Path>(loadPath(file, cfg.navigator.geometry, cfg.navigator.path));
+}
+
 }  // namespace control
 }  // namespace cotton_rover

@@ -152,8 +152,7 @@ RunResult runNavigation(const sim::WorldParams& world_params,
   r.path_length = path->length();
   sim::DriveControllerStatus status;
   bool have_status = false;
-  bool acquired = false;
-  double s_last = 0.0;
+  PathErrorTracker tracker(path, nav.navigator.pursuit.acquire_heading);
   double odometer0 = std::numeric_limits<double>::quiet_NaN();
 
   while (true) {
@@ -185,13 +184,10 @@ RunResult runNavigation(const sim::WorldParams& world_params,
     }
     const control::NavigatorOutput out = navigator.update(in);
 
-    // The paper's path error: closest distance of the true base_link to the path.  The segment
-    // comes from a closest point tracked along the path (never jumping to the other row).
-    const Eigen::Vector2d p(front.x, front.y);
-    const control::ClosestPoint c =
-        acquired ? control::closestPoint(*path, p, s_last - 1.0, s_last + 3.0)
-                 : control::closestPoint(*path, p, -1e12, 1e12, front.yaw,
-                                         nav.navigator.pursuit.acquire_heading);
+    // The paper's path error: closest distance of the true base_link to the path, along the
+    // part of the path the rover follows (never jumping to the other row).
+    ErrorSample e;
+    const PathErrorTracker::Where where = tracker.add(t - t0, front, e);
     TraceRow row;
     row.time = t - t0;
     row.x = front.x;
@@ -207,29 +203,17 @@ RunResult runNavigation(const sim::WorldParams& world_params,
     row.cross_track = out.status.cross_track_error;
     row.state = control::navStateName(out.status.state);
     row.ground_zone = truth.ground_zone;
-    if (c.found) {
-      acquired = true;
-      s_last = c.s;
-      row.along = c.s;
-      row.global_error = distanceToPath(*path, p);
-      row.error = std::max(row.global_error, std::fabs(c.cross_track));
-      row.segment_index = path->point(path->segmentAt(std::clamp(c.s, 0.0, path->length())))
-                              .segment_index;
-      if (c.s < 0.0) {
+    if (where != PathErrorTracker::Where::kNotFound) {
+      row.along = e.along;
+      row.global_error = e.global_error;
+      row.error = e.error;
+      row.segment_index = e.segment_index;
+      if (where == PathErrorTracker::Where::kBeforeStart) {
         ++r.before_start;
-      } else if (c.s > path->length()) {
+      } else if (where == PathErrorTracker::Where::kAfterEnd) {
         ++r.after_end;
       } else {
         row.sampled = true;
-        ErrorSample e;
-        e.time = row.time;
-        e.x = front.x;
-        e.y = front.y;
-        e.error = row.error;
-        e.global_error = row.global_error;
-        e.along = c.s;
-        e.segment_index = row.segment_index;
-        e.segment_type = path->point(path->segmentAt(c.s)).segment_type;
         r.samples.push_back(e);
       }
     }

@@ -24,25 +24,6 @@ namespace cc = cotton_rover::control;
 using cotton_rover::DriveStatus;
 using cotton_rover::NavigationCommand;
 
-namespace {
-
-/// The path the config names: a file (relative to the package's config/) or the field.
-std::shared_ptr<const cc::Path> loadConfiguredPath(const cc::NavigationConfig& cfg,
-                                                   std::string& description) {
-  if (cfg.path_source == "field") {
-    description = "generated from field/*";
-    return std::make_shared<cc::Path>(cc::generateFieldPath(
-        cfg.field, cfg.navigator.geometry, cfg.navigator.path.curvature_window));
-  }
-  std::string file = cfg.path_file;
-  if (!file.empty() && file[0] != '/') file = ros::package::getPath("cotton_rover") + "/config/" + file;
-  description = file;
-  return std::make_shared<cc::Path>(
-      cc::loadPath(file, cfg.navigator.geometry, cfg.navigator.path));
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   ros::init(argc, argv, "navigation");
   ros::NodeHandle nh;
@@ -53,7 +34,8 @@ int main(int argc, char** argv) {
   std::shared_ptr<const cc::Path> path;
   std::string path_description;
   try {
-    path = loadConfiguredPath(cfg, path_description);
+    path = cc::configuredPath(cfg, ros::package::getPath("cotton_rover") + "/config",
+                              &path_description);
   } catch (const std::exception& e) {
     ROS_FATAL("navigation: cannot load the path: %s", e.what());
     return 1;

@@ -71,26 +71,6 @@ std::string dirName(const std::string& f) {
   return slash == std::string::npos ? "." : f.substr(0, slash);
 }
 
-// The paper's Table 2, "Overall Performance" (three runs over two 18.5 m rows) [m].
-struct PaperFigures {
-  const char* label;
-  double mean, median, std, min, max;
-};
-const PaperFigures kPaper[] = {
-    {"overall", 0.189, 0.172, 0.137, 0.001, 0.986},
-    {"row_1", 0.141, 0.138, 0.082, 0.001, 0.419},
-    {"turn_1", 0.233, 0.180, 0.215, 0.002, 0.986},
-    {"row_2", 0.194, 0.193, 0.075, 0.002, 0.450},
-};
-
-std::string columnTitle(const std::string& label) {
-  if (label == "overall") return "Overall";
-  if (label == "row_1") return "1st Row";
-  if (label == "row_2") return "2nd Row";
-  if (label == "turn_1") return "Turning";
-  return label;
-}
-
 /// Everything one run needs, loaded with the overrides.
 struct Setup {
   cs::WorldParams world;
@@ -297,28 +277,7 @@ void printTable2(const Setup& s, const ev::RunResult& r, const std::string& scen
               "(near the point it follows), one sample per control step (%.0f Hz); %zu samples (%zu before the path start, "
               "%zu past its end not counted)\n\n",
               s.nav.update_rate, r.samples.size(), r.before_start, r.after_end);
-  std::vector<std::string> labels;
-  for (const auto& e : r.table) labels.push_back(e.label);
-  std::printf("%-9s", "(metres)");
-  for (const auto& l : labels) std::printf(" %9s", columnTitle(l).c_str());
-  std::printf("   | paper:  Overall   1st Row   Turning   2nd Row\n");
-  const char* names[] = {"Mean", "Median", "Std Dev", "Minimum", "Maximum"};
-  for (int k = 0; k < 5; ++k) {
-    std::printf("%-9s", names[k]);
-    for (const auto& e : r.table) {
-      const double v[] = {e.stats.mean, e.stats.median, e.stats.std, e.stats.min, e.stats.max};
-      std::printf(" %9.3f", v[k]);
-    }
-    std::printf("   |       ");
-    for (const auto& pf : kPaper) {
-      const double v[] = {pf.mean, pf.median, pf.std, pf.min, pf.max};
-      std::printf(" %9.3f", v[k]);
-    }
-    std::printf("\n");
-  }
-  std::printf("%-9s", "Samples");
-  for (const auto& e : r.table) std::printf(" %9zu", e.stats.count);
-  std::printf("\n");
+  std::printf("%s", ev::formatTable2(r.table).c_str());
   std::vector<double> global;
   for (const auto& e : r.samples) global.push_back(e.global_error);
   const ev::ErrorStats g = ev::computeStats(global);
@@ -356,15 +315,10 @@ bool writeJson(const std::string& file, const Setup& s, const ev::RunResult& r,
       << jsonStats(r.table[i].stats);
   o << "\n  },\n  \"row_reversals_per_10m\": " << rowReversalsPer10m(r, *s.path)
     << ",\n  \"rows\": " << jsonStats(rowStats(r)) << ",\n  \"paper\": {";
-  for (size_t i = 0; i < 4; ++i) {
-    ev::ErrorStats p;
-    p.mean = kPaper[i].mean;
-    p.median = kPaper[i].median;
-    p.std = kPaper[i].std;
-    p.min = kPaper[i].min;
-    p.max = kPaper[i].max;
-    o << (i ? "," : "") << "\n    " << jsonString(kPaper[i].label) << ": " << jsonStats(p);
-  }
+  const auto& paper = ev::paperTable2();
+  for (size_t i = 0; i < paper.size(); ++i)
+    o << (i ? "," : "") << "\n    " << jsonString(paper[i].label) << ": "
+      << jsonStats(paper[i].stats);
   o << "\n  }\n}\n";
   return static_cast<bool>(o);
 }

@@ -11,6 +11,7 @@
 #include "cotton_rover/common/wheel_odometry.h"
 #include "cotton_rover/control/navigator.h"
 #include "cotton_rover/demo/drive_demo.h"
+#include "cotton_rover/demo/navigation_demo.h"
 #include "cotton_rover/hardware/bridge_params.h"
 #include "cotton_rover/hardware/fake_hardware_params.h"
 #include "cotton_rover/localization/dual_filter.h"
@@ -41,6 +42,7 @@ checkers() {
   static const std::map<std::string, std::function<std::vector<std::string>(const std::string&)>>
       table{
           {"demo_drive.yaml", checkFile<cotton_rover::demo::DriveDemoParams>},
+          {"demo_navigation.yaml", checkFile<cotton_rover::demo::NavigationDemoParams>},
           {"drive_bridge.yaml", checkFile<cotton_rover::hardware::DriveBridgeParams>},
           {"fake_hardware.yaml", checkFile<cotton_rover::hardware::FakeHardwareParams>},
           {"field_sim.yaml", checkFile<cotton_rover::sim::SimRunParams>},

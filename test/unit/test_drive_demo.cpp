@@ -3,7 +3,9 @@
 
 #include <cmath>
 
+#include "cotton_rover/control/field_path.h"
 #include "cotton_rover/demo/drive_demo.h"
+#include "cotton_rover/demo/navigation_demo.h"
 #include "cotton_rover/sim/scenario_file.h"
 #include "cotton_rover/sim/world.h"
 
@@ -85,4 +87,38 @@ TEST(DriveDemo, CircleFit) {
   EXPECT_NEAR(cd::fitCircleRadius(pts), 3.0, 1e-9);
   pts.resize(2);
   EXPECT_TRUE(std::isnan(cd::fitCircleRadius(pts)));
+}
+
+// The navigation demo's table: a rover 5 cm beside a straight row, then on it.
+TEST(NavigationDemo, TableAndTargetsFromTruePoses) {
+  cotton_rover::control::FieldDescription f;
+  f.row_count = 1;
+  f.row_length = 10.0;
+  auto path = std::make_shared<cotton_rover::control::Path>(cotton_rover::control::generateFieldPath(
+      f, cotton_rover::common::ArticulatedGeometry(), 1.0));
+  cd::NavigationDemoParams p;
+  cd::NavigationDemo demo(path, p);
+  for (int i = 0; i <= 100; ++i) {
+    cotton_rover::common::Pose2D pose;
+    pose.x = 0.1 * i - 0.5;  // starts before the path: not counted
+    pose.y = i < 50 ? 0.05 : 0.0;
+    demo.addPose(0.1 * i, pose);
+  }
+  const auto table = demo.table();
+  ASSERT_FALSE(table.empty());
+  EXPECT_EQ(table.front().label, "overall");
+  EXPECT_NEAR(table.front().stats.max, 0.05, 1e-6);
+  EXPECT_LT(demo.samples(), 101u);  // the 5 poses before the path start are left out
+  EXPECT_GT(demo.rowMean(), 0.01);
+  EXPECT_TRUE(demo.targetsMet());  // 0.05 m max <= 0.25, row mean < 0.05
+  p.max_target = 0.04;
+  cd::NavigationDemo strict(path, p);
+  for (int i = 0; i <= 100; ++i) {
+    cotton_rover::common::Pose2D pose;
+    pose.x = 0.1 * i;
+    pose.y = 0.05;
+    strict.addPose(0.1 * i, pose);
+  }
+  EXPECT_FALSE(strict.targetsMet());
+  EXPECT_NE(strict.summary("FINISHED").find("NOT met"), std::string::npos);
 }

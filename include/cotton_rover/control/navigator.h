@@ -119,6 +119,12 @@ struct NavigationConfig {
   std::vector<std::string> validate() const { return common::validateParams(*this); }
 };
 
+/// The path `cfg` names: `path_file` (relative names are under `config_dir`, the package's
+/// config/) or, with path_source "field", one generated from `cfg.field`.  Throws PathError
+/// listing every problem.  `description` (optional) says which.
+std::shared_ptr<const Path> configuredPath(const NavigationConfig& cfg, const std::string& config_dir,
+                                           std::string* description = nullptr);
+
 /// One control step's inputs.
 struct NavigatorInput {
   double time = 0.0;          ///< now [s] (sim or wall time, never read by the core)

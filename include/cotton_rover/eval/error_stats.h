@@ -6,11 +6,13 @@
 /// rover (base_link, the front axle centre) to the prescribed path.
 
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "cotton_rover/common/articulated_kinematics.h"
 #include "cotton_rover/control/path.h"
 
 namespace cotton_rover {
@@ -61,6 +63,37 @@ std::string segmentLabel(const control::Path& path, int segment_index);
 /// half a row spacing of the part of the path it follows; beyond that it measures the distance
 /// to the neighbouring row instead (the evaluation therefore reports the tracked distance).
 double distanceToPath(const control::Path& path, const Eigen::Vector2d& p);
+
+/// Follows the rover's closest point along `path` (searched near the last one once acquired,
+/// so it never jumps to the neighbouring row) and turns true poses into error samples.
+class PathErrorTracker {
+ public:
+  enum class Where { kNotFound, kBeforeStart, kOnPath, kAfterEnd };
+
+  /// @param acquire_heading  heading tolerance for the first closest point [rad]
+  PathErrorTracker(std::shared_ptr<const control::Path> path, double acquire_heading);
+
+  /// The error sample of a true base_link pose at `time`; `out` is filled unless kNotFound, and
+  /// only kOnPath samples belong in the table.
+  Where add(double time, const common::Pose2D& pose, ErrorSample& out);
+
+ private:
+  std::shared_ptr<const control::Path> path_;
+  double acquire_heading_;
+  bool acquired_ = false;
+  double s_last_ = 0.0;
+};
+
+/// The paper's Table 2, "Overall Performance" (three runs over two 18.5 m rows): overall, row_1,
+/// turn_1, row_2 [m].
+const std::vector<SegmentStats>& paperTable2();
+
+/// Column title of a table label ("overall" -> "Overall", "row_1" -> "1st Row", ...).
+std::string columnTitle(const std::string& label);
+
+/// The table in the paper's layout (Mean, Median, Std Dev, Minimum, Maximum rows; a column per
+/// entry), with the paper's figures beside it, and a Samples row.
+std::string formatTable2(const std::vector<SegmentStats>& table);
 
 }  // namespace eval
 }  // namespace cotton_rover
