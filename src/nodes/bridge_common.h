@@ -3,6 +3,7 @@
 // names of command results, and the finite-output check of published statuses.
 #include <diagnostic_msgs/DiagnosticStatus.h>
 #include <diagnostic_updater/DiagnosticStatusWrapper.h>
+#include <ros/console.h>
 #include <ros/time.h>
 
 #include <cmath>
@@ -10,6 +11,7 @@
 
 #include "cotton_rover/LinkStatus.h"
 #include "cotton_rover/hardware/link.h"
+#include "cotton_rover/hardware/serial_port.h"
 
 namespace cotton_rover {
 namespace nodes {
@@ -73,6 +75,26 @@ inline void fillLinkDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& sta
   stat.add("reset flags", static_cast<int>(h.reset_flags));
   stat.add("round-trip latency [s]", h.round_trip_latency);
   stat.add("last frame age [s]", h.last_frame_age);
+}
+
+/// One bridge cycle: read the port (reconnecting when due), run the link core `bridge`
+/// (DriveLink or ManipulatorLink), write what it queued; log a link state change.
+/// Returns true when the link state changed (the caller publishes its status at once).
+template <class Bridge>
+bool runLinkCycle(const char* node, const std::string& port, hardware::SerialLinkRunner& runner,
+                  Bridge& bridge, double t) {
+  const hardware::LinkState before = bridge.link().state();
+  runner.pollInput(t);
+  bridge.update(t);
+  runner.flushOutput(t);
+  const hardware::LinkState after = bridge.link().state();
+  if (after == before) return false;
+  if (after == hardware::LinkState::kUp)
+    ROS_INFO("%s: link UP on %s", node, port.c_str());
+  else
+    ROS_WARN("%s: link %s on %s%s%s", node, hardware::linkStateName(after), port.c_str(),
+             runner.lastError().empty() ? "" : ": ", runner.lastError().c_str());
+  return true;
 }
 
 }  // namespace nodes

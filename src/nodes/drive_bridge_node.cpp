@@ -75,24 +75,11 @@ class DriveBridge {
   void cycle(const ros::SteadyTimerEvent&) {
     const double t = now();
     if (t <= 0.0) return;
-    const ch::LinkState before = drive_.link().state();
-    runner_.pollInput(t);
-    drive_.update(t);
-    runner_.flushOutput(t);
-    const ch::LinkState after = drive_.link().state();
-    if (after != before) {
-      if (after == ch::LinkState::kUp)
-        ROS_INFO("drive_bridge: link UP on %s", params_.port.c_str());
-      else
-        ROS_WARN("drive_bridge: link %s on %s%s%s", ch::linkStateName(after),
-                 params_.port.c_str(), runner_.lastError().empty() ? "" : ": ",
-                 runner_.lastError().c_str());
-    }
+    const bool changed = cn::runLinkCycle("drive_bridge", params_.port, runner_, drive_, t);
     // A status per firmware status frame; without frames (link not up) at down_status_rate, so
-    // FAULT_LINK is visible to every consumer.
-    // A link state change is published at once: a fault must not wait for the next tick.
+    // FAULT_LINK is visible to every consumer; a link state change at once.
     const bool fresh = drive_.takeStatusUpdate();
-    if (fresh || after != before || t - last_publish_ >= 1.0 / params_.down_status_rate ||
+    if (fresh || changed || t - last_publish_ >= 1.0 / params_.down_status_rate ||
         t < last_publish_) {
       status_pub_.publish(toMsg(drive_.status(t), t, fresh));
       last_publish_ = t;

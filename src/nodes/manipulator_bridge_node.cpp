@@ -80,21 +80,9 @@ class ManipulatorBridge {
   void cycle(const ros::SteadyTimerEvent&) {
     const double t = now();
     if (t <= 0.0) return;
-    const ch::LinkState before = manip_.link().state();
-    runner_.pollInput(t);
-    manip_.update(t);
-    runner_.flushOutput(t);
-    const ch::LinkState after = manip_.link().state();
-    if (after != before) {
-      if (after == ch::LinkState::kUp)
-        ROS_INFO("manipulator_bridge: link UP on %s", params_.port.c_str());
-      else
-        ROS_WARN("manipulator_bridge: link %s on %s%s%s", ch::linkStateName(after),
-                 params_.port.c_str(), runner_.lastError().empty() ? "" : ": ",
-                 runner_.lastError().c_str());
-    }
+    const bool changed = cn::runLinkCycle("manipulator_bridge", params_.port, runner_, manip_, t);
     // A link state change is published at once: a fault must not wait for the next tick.
-    if (manip_.takeStatusUpdate() || after != before ||
+    if (manip_.takeStatusUpdate() || changed ||
         t - last_publish_ >= 1.0 / params_.down_status_rate || t < last_publish_) {
       const ch::ManipulatorStatusSi s = manip_.status(t);
       if (s.rejected != cotton_rover::protocol::ErrorCode::kNone && s.command_sequence != warned_sequence_) {
