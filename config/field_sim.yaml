@@ -7,7 +7,6 @@ clock_offset: 100.0           # ROS time at the simulation's start [s], 1..1e9, 
 truth_rate: 50.0              # ground_truth/odom and joint_states rate [Hz], 1..1000, default 50
 boll_truth_rate: 1.0          # ground_truth/bolls (every boll's fate) rate [Hz], 0.01..100, default 1
 publish_camera: true          # publish camera/{left,right}/image_raw and camera_info, default true
-hardware_interface: topic     # "topic": field_sim takes drive/manipulator commands and publishes their status
 imu1_topic: /imu_link1/data   # IMU 1 topic (paper), default /imu_link1/data
 imu2_topic: /imu_link2/data   # IMU 2 topic (paper), default /imu_link2/data
 gps_topic: /gps/fix           # RTK-GPS topic (paper), default /gps/fix

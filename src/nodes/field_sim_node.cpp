@@ -1,8 +1,8 @@
 // field_sim: the simulated field, rover and sensors (cotton_rover::sim::World) on ROS topics.
 // Publishes /clock and every sensor at its own rate (SimPublisher, shared with fake_hardware);
-// runs as fast as it can or at a set factor of real time.  With hardware_interface "topic" it
-// takes drive/manipulator commands and publishes their statuses itself (topic-level adapter,
-// the World's own controller models); fake_hardware puts the serial bridges in that place.
+// runs as fast as it can or at a set factor of real time.  It takes drive/manipulator commands
+// and publishes their statuses itself (topic-level adapter, the World's own controller models);
+// fake_hardware puts the serial bridges in that place.
 #include <ros/ros.h>
 
 #include <memory>
@@ -24,29 +24,24 @@ int main(int argc, char** argv) {
   std::unique_ptr<cs::World> world = cn::loadWorld(run.scenario);
   if (!world) return 1;
   const double offset = run.clock_offset;
-  const bool topic_adapter = run.hardware_interface == "topic";
 
   cn::SimPublisher outputs(nh, cn::simPublisherOptions(run), *world);
-  ros::Publisher drive_status_pub, manip_status_pub;
-  ros::Subscriber drive_sub, manip_sub;
-  if (topic_adapter) {
-    drive_status_pub = nh.advertise<cotton_rover::DriveStatus>("drive/status", 50);
-    manip_status_pub = nh.advertise<cotton_rover::ManipulatorStatus>("manipulator/status", 50);
-    drive_sub = nh.subscribe<cotton_rover::DriveCommand>(
-        "drive/command", 20, [&](const cotton_rover::DriveCommand::ConstPtr& m) {
-          world->setDriveCommand(cn::toSim(*m));  // the controller model rejects non-finite input
-        });
-    manip_sub = nh.subscribe<cotton_rover::ManipulatorCommand>(
-        "manipulator/command", 20, [&](const cotton_rover::ManipulatorCommand::ConstPtr& m) {
-          world->setManipulatorCommand(cn::toSim(*m));
-        });
-  }
+  ros::Publisher drive_status_pub = nh.advertise<cotton_rover::DriveStatus>("drive/status", 50);
+  ros::Publisher manip_status_pub =
+      nh.advertise<cotton_rover::ManipulatorStatus>("manipulator/status", 50);
+  ros::Subscriber drive_sub = nh.subscribe<cotton_rover::DriveCommand>(
+      "drive/command", 20, [&](const cotton_rover::DriveCommand::ConstPtr& m) {
+        world->setDriveCommand(cn::toSim(*m));  // the controller model rejects non-finite input
+      });
+  ros::Subscriber manip_sub = nh.subscribe<cotton_rover::ManipulatorCommand>(
+      "manipulator/command", 20, [&](const cotton_rover::ManipulatorCommand::ConstPtr& m) {
+        world->setManipulatorCommand(cn::toSim(*m));
+      });
 
   const int64_t tick_ns = static_cast<int64_t>(run.publish_period * 1e9);
   const cn::SimPacer pacer(run.realtime_factor);
-  ROS_INFO("field_sim: %s, %zu bolls, %s, %s", run.scenario.c_str(),
-           world->field().bolls().size(), topic_adapter ? "topic adapter" : "external hardware",
-           pacer.paced() ? "paced" : "as fast as possible");
+  ROS_INFO("field_sim: %s, %zu bolls, topic adapter, %s", run.scenario.c_str(),
+           world->field().bolls().size(), pacer.paced() ? "paced" : "as fast as possible");
 
   while (ros::ok()) {
     ros::spinOnce();
@@ -54,10 +49,9 @@ int main(int argc, char** argv) {
     while (world->timeNs() < target) world->step();
 
     outputs.publish(*world);
-    for (const auto& s : world->drainDriveStatus())
-      if (topic_adapter) drive_status_pub.publish(cn::toMsg(s, offset));
+    for (const auto& s : world->drainDriveStatus()) drive_status_pub.publish(cn::toMsg(s, offset));
     for (const auto& s : world->drainManipulatorStatus())
-      if (topic_adapter) manip_status_pub.publish(cn::toMsg(s, offset));
+      manip_status_pub.publish(cn::toMsg(s, offset));
 
     pacer.wait(world->timeNs());
   }

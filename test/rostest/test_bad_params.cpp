@@ -35,7 +35,7 @@ TEST(BadParams, MissingParametersAreNamed) {
   const Result r = run("timeout 20 " + node() + " __name:=sim_missing");
   EXPECT_EQ(r.status, 1) << r.output;
   EXPECT_NE(r.output.find("missing parameter realtime_factor"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("missing parameter hardware_interface (expected one of {topic"),
+  EXPECT_NE(r.output.find("missing parameter publish_camera (expected true or false)"),
             std::string::npos)
       << r.output;
 }

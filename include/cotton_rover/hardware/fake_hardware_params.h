@@ -1,7 +1,7 @@
 #pragma once
 /// @file fake_hardware_params.h
 /// Parameters of the fake_hardware node (config/fake_hardware.yaml): the field simulator's run
-/// settings (the same keys as field_sim's sim::SimRunParams, without hardware_interface) plus the
+/// settings (the same keys as field_sim's sim::SimRunParams) plus the
 /// pseudo-terminals the two emulated controllers listen on.
 
 #include <string>

@@ -19,7 +19,6 @@ struct SimRunParams {
   double truth_rate = 50.0;      ///< ground_truth/odom and joint_states rate [Hz]
   double boll_truth_rate = 1.0;  ///< ground_truth/bolls rate [Hz]
   bool publish_camera = true;    ///< publish the rendered stereo pair and camera_info
-  std::string hardware_interface = "topic";  ///< "topic": commands and statuses on topics here
   std::string imu1_topic = "/imu_link1/data";  ///< paper's topic names
   std::string imu2_topic = "/imu_link2/data";
   std::string gps_topic = "/gps/fix";
@@ -33,7 +32,6 @@ struct SimRunParams {
     v.number("truth_rate", truth_rate, 1.0, 1000.0, "Hz", "ground truth rate");
     v.number("boll_truth_rate", boll_truth_rate, 0.01, 100.0, "Hz", "boll truth rate");
     v.flag("publish_camera", publish_camera, "publish images");
-    v.text("hardware_interface", hardware_interface, {"topic"}, "how commands reach the sim");
     v.text("imu1_topic", imu1_topic, {}, "IMU 1 topic");
     v.text("imu2_topic", imu2_topic, {}, "IMU 2 topic");
     v.text("gps_topic", gps_topic, {}, "GPS topic");
