@@ -9,9 +9,12 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
+  cv_bridge
   diagnostic_msgs
   diagnostic_updater
   geometry_msgs
+  image_transport
+  message_filters
   message_generation
   nav_msgs
   rosbag
@@ -26,7 +29,7 @@ find_package(catkin REQUIRED COMPONENTS
 )
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+find_package(OpenCV REQUIRED COMPONENTS calib3d core dnn imgcodecs imgproc)
 # GeographicLib ships no CMake config on Debian; it has a find module here.
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib REQUIRED)
@@ -54,9 +57,10 @@ catkin_package(
   LIBRARIES ${PROJECT_NAME}_common ${PROJECT_NAME}_config ${PROJECT_NAME}_demo
             ${PROJECT_NAME}_protocol ${PROJECT_NAME}_sim ${PROJECT_NAME}_localization
             ${PROJECT_NAME}_control ${PROJECT_NAME}_hardware ${PROJECT_NAME}_localization_sim
-            ${PROJECT_NAME}_eval
-  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater geometry_msgs message_runtime nav_msgs rosbag
-                 roscpp roslib sensor_msgs std_msgs std_srvs tf2 tf2_ros visualization_msgs
+            ${PROJECT_NAME}_eval ${PROJECT_NAME}_perception ${PROJECT_NAME}_task
+  CATKIN_DEPENDS cv_bridge diagnostic_msgs diagnostic_updater geometry_msgs image_transport
+                 message_filters message_runtime nav_msgs rosbag roscpp roslib sensor_msgs std_msgs
+                 std_srvs tf2 tf2_ros visualization_msgs
   DEPENDS EIGEN3 GeographicLib OpenCV
 )
 
@@ -83,6 +87,7 @@ target_link_libraries(${PROJECT_NAME}_config ${PROJECT_NAME}_common ${YAML_CPP_L
 # demo: the end-to-end demo's state machine (scripts/demo)
 add_library(${PROJECT_NAME}_demo
   src/demo/drive_demo.cpp
+  src/demo/harvest_demo.cpp
   src/demo/navigation_demo.cpp
 )
 target_link_libraries(${PROJECT_NAME}_demo ${PROJECT_NAME}_common ${PROJECT_NAME}_eval)
@@ -170,14 +175,40 @@ add_library(${PROJECT_NAME}_control
 )
 target_link_libraries(${PROJECT_NAME}_control ${PROJECT_NAME}_common)
 
-# eval: controller + simulator in lock-step, path-error statistics (scripts/evaluate navigation)
+# perception: YOLOv3-family detection (OpenCV DNN, letterbox, NMS), stereo 3-D, boll tracker
+add_library(${PROJECT_NAME}_perception
+  src/perception/boll_perception.cpp
+  src/perception/darknet_io.cpp
+  src/perception/detection_metrics.cpp
+  src/perception/detector.cpp
+  src/perception/letterbox.cpp
+  src/perception/nms.cpp
+  src/perception/stereo.cpp
+  src/perception/tracker.cpp
+)
+target_link_libraries(${PROJECT_NAME}_perception ${PROJECT_NAME}_common ${OpenCV_LIBS})
+
+# task: the hand-written task state machine and the harvest behaviour (Algorithm 1)
+add_library(${PROJECT_NAME}_task
+  src/task/boll_memory.cpp
+  src/task/harvest.cpp
+  src/task/harvest_machine.cpp
+  src/task/harvest_states.cpp
+  src/task/manipulator_commander.cpp
+)
+target_link_libraries(${PROJECT_NAME}_task ${PROJECT_NAME}_common)
+
+# eval: controller + simulator in lock-step, path-error statistics (scripts/evaluate navigation),
+# the whole harvest in lock-step and the picking table (scripts/evaluate harvest)
 add_library(${PROJECT_NAME}_eval
   src/eval/error_stats.cpp
+  src/eval/harvest_run.cpp
   src/eval/navigation_run.cpp
   src/eval/override_reader.cpp
+  src/eval/picking_table.cpp
 )
 target_link_libraries(${PROJECT_NAME}_eval ${PROJECT_NAME}_config ${PROJECT_NAME}_control
-  ${PROJECT_NAME}_sim)
+  ${PROJECT_NAME}_perception ${PROJECT_NAME}_sim ${PROJECT_NAME}_task)
 
 # ---------------------------------------------------------------- tools (no roscore)
 # scripts/evaluate navigation: the paper's Table 2 from a lock-step run
@@ -185,6 +216,30 @@ add_executable(evaluate_navigation src/tools/evaluate_navigation.cpp)
 target_link_libraries(evaluate_navigation ${PROJECT_NAME}_config ${PROJECT_NAME}_eval)
 target_compile_definitions(evaluate_navigation PRIVATE
   COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# scripts/evaluate harvest: the whole harvest in lock-step, the paper's picking table
+add_executable(evaluate_harvest src/tools/evaluate_harvest.cpp)
+target_link_libraries(evaluate_harvest ${PROJECT_NAME}_config ${PROJECT_NAME}_eval)
+target_compile_definitions(evaluate_harvest PRIVATE
+  COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# scripts/evaluate detection: precision / recall / mAP@0.5 on labelled images; stereo 3-D error
+add_executable(evaluate_detection src/tools/evaluate_detection.cpp)
+target_link_libraries(evaluate_detection ${PROJECT_NAME}_config ${PROJECT_NAME}_perception
+  ${PROJECT_NAME}_sim)
+target_compile_definitions(evaluate_detection PRIVATE
+  COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# scripts/benchmark detection: ms per frame of a darknet model through the detector
+add_executable(benchmark_detection src/tools/benchmark_detection.cpp)
+target_link_libraries(benchmark_detection ${PROJECT_NAME}_config ${PROJECT_NAME}_perception
+  ${PROJECT_NAME}_sim)
+target_compile_definitions(benchmark_detection PRIVATE
+  COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# render_dataset: labelled training / evaluation images from the simulator's renderer
+add_executable(render_dataset src/tools/render_dataset.cpp)
+target_link_libraries(render_dataset ${PROJECT_NAME}_config ${PROJECT_NAME}_sim)
 
 # scripts/evaluate localization: the localisation cores over a bag, as fast as they go
 add_executable(evaluate_localization src/tools/evaluate_localization.cpp)
@@ -239,6 +294,18 @@ add_executable(demo_navigation src/nodes/demo_navigation_node.cpp)
 target_link_libraries(demo_navigation ${PROJECT_NAME}_demo ${catkin_LIBRARIES})
 add_dependencies(demo_navigation ${PROJECT_NAME}_generate_messages_cpp)
 
+add_executable(boll_detector src/nodes/boll_detector_node.cpp)
+target_link_libraries(boll_detector ${PROJECT_NAME}_perception ${catkin_LIBRARIES})
+add_dependencies(boll_detector ${PROJECT_NAME}_generate_messages_cpp)
+
+add_executable(harvest src/nodes/harvest_node.cpp)
+target_link_libraries(harvest ${PROJECT_NAME}_task ${catkin_LIBRARIES})
+add_dependencies(harvest ${PROJECT_NAME}_generate_messages_cpp)
+
+add_executable(demo_harvest src/nodes/demo_harvest_node.cpp)
+target_link_libraries(demo_harvest ${PROJECT_NAME}_demo ${catkin_LIBRARIES})
+add_dependencies(demo_harvest ${PROJECT_NAME}_generate_messages_cpp)
+
 add_executable(demo_drive src/nodes/demo_drive_node.cpp)
 target_link_libraries(demo_drive ${PROJECT_NAME}_demo ${catkin_LIBRARIES})
 add_dependencies(demo_drive ${PROJECT_NAME}_generate_messages_cpp)
@@ -247,16 +314,17 @@ add_dependencies(demo_drive ${PROJECT_NAME}_generate_messages_cpp)
 install(TARGETS ${PROJECT_NAME}_common ${PROJECT_NAME}_config ${PROJECT_NAME}_control
                 ${PROJECT_NAME}_demo ${PROJECT_NAME}_eval ${PROJECT_NAME}_firmware_logic ${PROJECT_NAME}_hardware
                 ${PROJECT_NAME}_hardware_sim ${PROJECT_NAME}_localization
-                ${PROJECT_NAME}_localization_sim ${PROJECT_NAME}_protocol
-                ${PROJECT_NAME}_sim
+                ${PROJECT_NAME}_localization_sim ${PROJECT_NAME}_perception ${PROJECT_NAME}_protocol
+                ${PROJECT_NAME}_sim ${PROJECT_NAME}_task
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
 )
-install(TARGETS benchmark_localization benchmark_sim demo_drive demo_navigation drive_bridge
-                evaluate_localization
-                evaluate_navigation fake_hardware field_sim localization manipulator_bridge
-                navigation path_recorder wheel_odometry
+install(TARGETS benchmark_detection benchmark_localization benchmark_sim boll_detector demo_drive
+                demo_harvest demo_navigation drive_bridge evaluate_detection evaluate_harvest
+                evaluate_localization evaluate_navigation fake_hardware field_sim harvest
+                localization manipulator_bridge navigation path_recorder render_dataset
+                wheel_odometry
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 install(DIRECTORY include/${PROJECT_NAME}/
@@ -292,7 +360,8 @@ if(CATKIN_ENABLE_TESTING)
     test/unit/test_configs.cpp
   )
   target_link_libraries(test_configs ${PROJECT_NAME}_config ${PROJECT_NAME}_control
-    ${PROJECT_NAME}_demo ${PROJECT_NAME}_localization ${PROJECT_NAME}_sim GTest::gtest_main)
+    ${PROJECT_NAME}_demo ${PROJECT_NAME}_localization ${PROJECT_NAME}_perception ${PROJECT_NAME}_sim
+    ${PROJECT_NAME}_task GTest::gtest_main)
   target_compile_definitions(test_configs PRIVATE
     COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -368,9 +437,35 @@ if(CATKIN_ENABLE_TESTING)
 
   catkin_add_gtest(test_eval
     test/unit/test_eval_navigation.cpp
+    test/unit/test_eval_picking.cpp
   )
   target_link_libraries(test_eval ${PROJECT_NAME}_config ${PROJECT_NAME}_eval GTest::gtest_main)
   target_compile_definitions(test_eval PRIVATE COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+  catkin_add_gtest(test_perception
+    test/unit/test_perception_detector.cpp
+    test/unit/test_perception_letterbox.cpp
+    test/unit/test_perception_metrics.cpp
+    test/unit/test_perception_nms.cpp
+    test/unit/test_perception_pipeline.cpp
+    test/unit/test_perception_stereo.cpp
+    test/unit/test_perception_tracker.cpp
+  )
+  target_link_libraries(test_perception ${PROJECT_NAME}_perception ${PROJECT_NAME}_sim
+    GTest::gtest_main)
+  target_compile_definitions(test_perception PRIVATE
+    COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+  catkin_add_gtest(test_task
+    test/unit/test_task_commander.cpp
+    test/unit/test_task_config.cpp
+    test/unit/test_task_harvest.cpp
+    test/unit/test_task_harvest_loop.cpp
+    test/unit/test_task_harvest_safety.cpp
+    test/unit/test_task_state_machine.cpp
+  )
+  target_link_libraries(test_task ${PROJECT_NAME}_config ${PROJECT_NAME}_task GTest::gtest_main)
+  target_compile_definitions(test_task PRIVATE COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
   catkin_add_gtest(test_navigation_conversions
     test/unit/test_navigation_conversions.cpp
@@ -433,4 +528,18 @@ if(CATKIN_ENABLE_TESTING)
     COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_bridge_simavr ${PROJECT_NAME}_generate_messages_cpp drive_bridge
     manipulator_bridge)
+
+  # boll_detector on the simulator's stereo stream against the true boll positions.
+  add_rostest_gtest(test_boll_detector_sim test/rostest/boll_detector_sim.test
+    test/rostest/test_boll_detector_sim.cpp)
+  target_link_libraries(test_boll_detector_sim ${catkin_LIBRARIES})
+  add_dependencies(test_boll_detector_sim ${PROJECT_NAME}_generate_messages_cpp boll_detector
+    field_sim localization navigation wheel_odometry)
+
+  # The whole harvest on a short stretch: bolls picked, the path finished.
+  add_rostest_gtest(test_harvest_sim test/rostest/harvest_sim.test
+    test/rostest/test_harvest_sim.cpp)
+  target_link_libraries(test_harvest_sim ${catkin_LIBRARIES})
+  add_dependencies(test_harvest_sim ${PROJECT_NAME}_generate_messages_cpp boll_detector
+    drive_bridge fake_hardware harvest localization manipulator_bridge navigation wheel_odometry)
 endif()

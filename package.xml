@@ -29,6 +29,9 @@
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
   <depend>visualization_msgs</depend>
+  <depend>cv_bridge</depend>
+  <depend>image_transport</depend>
+  <depend>message_filters</depend>
   <depend>eigen</depend>
   <depend>geographiclib</depend>
   <depend>libopencv-dev</depend>
@@ -40,6 +43,7 @@
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>
   <test_depend>liburdfdom-tools</test_depend>
+  <test_depend>python3-torch</test_depend>
 
   <export>
   </export>

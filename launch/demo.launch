@@ -1,5 +1,9 @@
 <!-- scripts/demo: the main job, headless, ending by itself with a printed summary.
-     demo:=navigation (default): the whole stack on the simulated paper field - fake Arduinos
+     demo:=harvest (default): a simulated harvest of the paper's picking row (paper_picking.yaml)
+       by the whole stack - fake Arduinos behind ptys, the serial bridges, wheel odometry, the
+       dual EKF, the boll detector on the rendered stereo pair, the harvest state machine and the
+       navigation node; demo_harvest prints the paper's picking table beside its navigation table.
+     demo:=navigation: the whole stack on the simulated paper field - fake Arduinos
        (the firmware's own logic over ptys), the serial bridges, wheel odometry, the dual EKF and
        the navigation node steering on /odometry/global - follows the two rows and the headland
        turn; demo_navigation prints the paper's Table 2 of the true path error beside ours.
@@ -7,17 +11,41 @@
        turning radius against Lf cot(gamma/2) and the time to safe outputs. -->
 <launch>
   <arg name="rviz" default="false" doc="start rviz (needs a display)"/>
-  <arg name="demo" default="navigation" doc="navigation or drive"/>
+  <arg name="demo" default="harvest" doc="harvest, navigation or drive"/>
   <arg name="hardware" default="serial" doc="sim.launch hardware: serial (bridges + fake Arduinos) or topic"/>
-  <arg name="realtime_factor" default="2.0" doc="sim seconds per wall second"/>
+  <arg name="realtime_factor" default="$(eval 1.0 if demo == 'harvest' else 2.0)" doc="sim seconds per wall second (the harvest renders and detects at 10 Hz: 1.0 on 2 cores)"/>
+  <arg name="scenario" default="$(eval 'paper_picking.yaml' if demo == 'harvest' else 'paper_field.yaml')" doc="file in config/scenarios/"/>
 
   <include file="$(find cotton_rover)/launch/sim.launch">
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="hardware" value="$(arg hardware)"/>
-    <arg name="camera" value="false"/>
+    <arg name="camera" value="$(eval demo == 'harvest')"/>
     <arg name="realtime_factor" value="$(arg realtime_factor)"/>
-    <arg name="localization" value="$(eval demo == 'navigation')"/>
+    <arg name="scenario" value="$(arg scenario)"/>
+    <arg name="localization" value="$(eval demo != 'drive')"/>
   </include>
+
+  <group if="$(eval demo == 'harvest')">
+    <!-- navigation follows the picking row, generated from the field description -->
+    <node pkg="cotton_rover" type="navigation" name="navigation" required="true">
+      <rosparam command="load" file="$(find cotton_rover)/config/navigation.yaml"/>
+      <param name="pose_topic" value="/odometry/global"/>
+      <param name="path_source" value="field"/>
+      <param name="field/row_count" value="1"/>
+      <!-- the row with a 1.2 m lead-in: the rover starts 1 m before the row -->
+    <param name="field/origin_x" value="-1.2"/>
+    <param name="field/row_length" value="6.5"/>
+    </node>
+    <include file="$(find cotton_rover)/launch/include/perception.launch"/>
+    <node pkg="cotton_rover" type="harvest" name="harvest" required="true">
+      <rosparam command="load" file="$(find cotton_rover)/config/harvest.yaml"/>
+      <param name="auto_start" value="true"/>
+    </node>
+    <node pkg="cotton_rover" type="demo_harvest" name="demo_harvest" required="true" output="screen">
+      <rosparam command="load" file="$(find cotton_rover)/config/demo_harvest.yaml"/>
+      <param name="scenario" value="$(find cotton_rover)/config/scenarios/$(arg scenario)"/>
+    </node>
+  </group>
 
   <group if="$(eval demo == 'navigation')">
     <node pkg="cotton_rover" type="navigation" name="navigation" required="true">

@@ -12,6 +12,11 @@ namespace cotton_rover {
 namespace sim {
 
 namespace {
+
+/// Lift of an open boll's visible lint surface above its centroid, per unit of diameter
+/// (2/3 of the radius).
+constexpr double kDomeLift = 1.0 / 3.0;
+
 constexpr int kShift = 4;  // sub-pixel bits for OpenCV drawing
 constexpr double kSub = 16.0;
 
@@ -253,8 +258,15 @@ void StereoRenderer::renderView(const Field& field, const Eigen::Isometry3d& opt
                     kShift);
     } else {
       const Boll& bl = bolls[it.index];
-      const double z = it.depth;
-      const Eigen::Vector3d q = R * bl.position + t;
+      double z = it.depth;
+      // An open boll is a lint dome: what the camera sees (and stereo matches) is its top, on
+      // average 2/3 of the radius above the centroid (area-weighted over the hemisphere seen
+      // from above).  The same 3-D point for both views, so the disparity is the surface's.
+      const Eigen::Vector3d seen = bl.state == BollState::kOpen
+                                       ? Eigen::Vector3d(bl.position + Eigen::Vector3d(0, 0, kDomeLift * bl.diameter))
+                                       : bl.position;
+      const Eigen::Vector3d q = R * seen + t;
+      if (bl.state == BollState::kOpen) z = q.z();
       double u = p.fx * q.x() / z + p.cx, v = p.fy * q.y() / z + p.cy;
       if (bl.state == BollState::kDropped) {
         const Eigen::Vector3d g(bl.position.x(), bl.position.y(),
@@ -287,7 +299,7 @@ void StereoRenderer::renderView(const Field& field, const Eigen::Isometry3d& opt
         lb.boll_id = bl.id;
         lb.state = bl.state;
         lb.box = cv::Rect2d(u - r, v - r, 2 * r, 2 * r);
-        lb.depth = z;
+        lb.depth = it.depth;  // the centroid's
         lb.centre = Eigen::Vector2d(u, v);
         slot[it.index + 1] = static_cast<int>(labels->size());
         labels->push_back(lb);

@@ -83,8 +83,9 @@ void ManipulatorControllerModel::command(const ManipulatorCommandInput& cmd, int
       const int8_t dir[2] = {cmd.horizontal_direction, cmd.vertical_direction};
       int64_t target[2];
       for (int i = 0; i < 2; ++i) {
-        // Relative to where the axis is now (as AccelStepper::move does).
-        target[i] = axes_[i].position + static_cast<int64_t>(dir[i]) * static_cast<int64_t>(steps[i]);
+        // Relative to the axis's current target, as the firmware's ManipulatorCore does (so a
+        // move sent while the last one is finishing adds to where that one ends).
+        target[i] = axes_[i].target + static_cast<int64_t>(dir[i]) * static_cast<int64_t>(steps[i]);
         const int64_t max_steps = static_cast<int64_t>(std::floor(axes_[i].p.travel * axes_[i].spm));
         if (target[i] < 0 || target[i] > max_steps) {
           latched_ |= kManipFaultBadCommand;

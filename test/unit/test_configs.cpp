@@ -11,11 +11,14 @@
 #include "cotton_rover/common/wheel_odometry.h"
 #include "cotton_rover/control/navigator.h"
 #include "cotton_rover/demo/drive_demo.h"
+#include "cotton_rover/demo/harvest_demo.h"
 #include "cotton_rover/demo/navigation_demo.h"
 #include "cotton_rover/hardware/bridge_params.h"
 #include "cotton_rover/hardware/fake_hardware_params.h"
 #include "cotton_rover/localization/dual_filter.h"
+#include "cotton_rover/perception/detector_config.h"
 #include "cotton_rover/sim/run_params.h"
+#include "cotton_rover/task/harvest_config.h"
 
 namespace cr = cotton_rover::common;
 
@@ -41,11 +44,14 @@ const std::map<std::string, std::function<std::vector<std::string>(const std::st
 checkers() {
   static const std::map<std::string, std::function<std::vector<std::string>(const std::string&)>>
       table{
+          {"boll_detector.yaml", checkFile<cotton_rover::perception::BollDetectorConfig>},
           {"demo_drive.yaml", checkFile<cotton_rover::demo::DriveDemoParams>},
+          {"demo_harvest.yaml", checkFile<cotton_rover::demo::HarvestDemoParams>},
           {"demo_navigation.yaml", checkFile<cotton_rover::demo::NavigationDemoParams>},
           {"drive_bridge.yaml", checkFile<cotton_rover::hardware::DriveBridgeParams>},
           {"fake_hardware.yaml", checkFile<cotton_rover::hardware::FakeHardwareParams>},
           {"field_sim.yaml", checkFile<cotton_rover::sim::SimRunParams>},
+          {"harvest.yaml", checkFile<cotton_rover::task::HarvestNodeConfig>},
           {"localization.yaml", checkFile<cotton_rover::localization::LocalizationParams>},
           {"localization_jackal.yaml", checkFile<cotton_rover::localization::LocalizationParams>},
           {"manipulator_bridge.yaml", checkFile<cotton_rover::hardware::ManipulatorBridgeParams>},

@@ -191,3 +191,27 @@ TEST(FirmwareManipulator, HomingFailsWithoutSwitch) {
   EXPECT_TRUE(c.faults() & protocol::manipulator_fault::kHomingFailed);
   EXPECT_FALSE(c.homed());
 }
+
+// The task sends a HOME (or MOVE) once and then keep-alives with new sequence numbers
+// (ACTION_NONE, vacuum and brush only): the action must carry on to its end.
+TEST(FirmwareManipulator, NewKeepAliveCommandsDoNotCancelHoming) {
+  ManipulatorCore c;
+  uint32_t now = 0;
+  Switches sw;
+  protocol::ManipulatorCommand cmd;
+  cmd.sequence = 1;
+  cmd.action = ManipulatorAction::kHome;
+  ASSERT_EQ(c.handleCommand(cmd, now), ErrorCode::kNone);
+  protocol::ManipulatorCommand none;
+  none.action = ManipulatorAction::kNone;
+  for (int k = 0; k < 10; ++k) {
+    none.sequence = static_cast<uint16_t>(2 + k);
+    runCore(c, now, 50, sw, false, none);
+    EXPECT_EQ(c.handleCommand(none, now), ErrorCode::kNone);
+  }
+  EXPECT_TRUE(c.busy()) << "homing was cancelled by a keep-alive";
+  EXPECT_LT(c.axis(ManipulatorCore::kVertical).position(), -100);
+  sw.horizontal_home = sw.vertical_home = true;
+  runCore(c, now, 5, sw, false, none);
+  EXPECT_TRUE(c.homed());
+}

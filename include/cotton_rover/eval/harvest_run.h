@@ -1,0 +1,76 @@
+#pragma once
+/// @file harvest_run.h
+/// The whole harvest in lock-step, faster than real time, no ROS: the simulator (sim::World)
+/// renders the stereo pair at the camera rate, the perception core (detector, stereo, tracker)
+/// turns each frame into tracked bolls in manipulator_link, the harvest state machine decides,
+/// the navigator steers and creeps, and the manipulator commands go through the simulator's
+/// controller model (steps + direction, as on the wire).  Figures come from the ground truth: the
+/// paper's picking table (picking_table.h) and its navigation Table 2 (error_stats.h).
+///
+/// Differences from the ROS stack, stated: the pose for steering and tracking is the true one
+/// (optionally with Gaussian noise; the demo runs the EKF), and detections reach the task a fixed
+/// `detection_latency` after their capture.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "cotton_rover/control/navigator.h"
+#include "cotton_rover/control/path.h"
+#include "cotton_rover/eval/error_stats.h"
+#include "cotton_rover/eval/picking_table.h"
+#include "cotton_rover/perception/boll_perception.h"
+#include "cotton_rover/sim/world.h"
+#include "cotton_rover/task/harvest.h"
+#include "cotton_rover/task/manipulator_commander.h"
+
+namespace cotton_rover {
+namespace eval {
+
+struct HarvestRunOptions {
+  double timeout = 900.0;            ///< simulated time limit [s]
+  double detection_latency = 0.1;    ///< capture to task [s] (inference + transport)
+  double pose_noise = 0.0;           ///< std of the pose noise for steering and tracking [m]
+  uint64_t noise_seed = 1;
+  bool keep_log = true;              ///< keep the transition log and events
+  /// Replace the detector by the renderer's labels (open bolls with visible_fraction >=
+  /// truth_min_visible; stereo and tracker still run): fast runs for tuning the task.
+  bool truth_detections = false;
+  double truth_min_visible = 0.3;    ///< [0..1] with truth_detections
+};
+
+struct HarvestRunResult {
+  bool finished = false;         ///< the machine reached FINISHED
+  std::string final_state;       ///< its active state at the end
+  std::string message;           ///< fault or timeout text
+  PickingTable picking;          ///< ground truth
+  task::HarvestStatus status;    ///< the machine's own counts at the end
+  std::vector<SegmentStats> navigation;  ///< Table 2 of the true base_link
+  double duration = 0.0;         ///< from start to the end [s]
+  int frames = 0;                ///< stereo frames processed
+  double perception_ms = 0.0;    ///< mean CPU time per frame of the perception core [ms]
+  double wall_seconds = 0.0;     ///< CPU time of the whole run [s]
+  int pick_events = 0;           ///< attempts resolved by the simulator
+  int transitions = 0;
+  std::vector<task::TransitionRecord> log;
+  std::vector<task::HarvestEvent> events;
+};
+
+/// The renderer's boxes of the open bolls of `frame` (left image) with visible_fraction >=
+/// `min_visible`, as detections (confidence = visible fraction, best first).
+std::vector<perception::Detection> truthDetections(const sim::StereoFrame& frame, double min_visible);
+
+/// The scenario's rows as a path that starts `lead_in` [m] before the first row (the rover starts
+/// on the row's extension; the harvest needs path progress, and room to creep back, from there).
+control::Path harvestPathForScenario(const sim::WorldParams& world, const control::NavigationConfig& nav,
+                                     double lead_in);
+
+/// Run a harvest of `path` on a world built from `world`.  Throws std::invalid_argument for bad
+/// parameters and std::runtime_error when the model cannot be loaded.
+HarvestRunResult runHarvest(const sim::WorldParams& world, const control::NavigationConfig& nav,
+                            std::shared_ptr<const control::Path> path,
+                            const perception::BollPerceptionParams& perception,
+                            const task::HarvestParams& harvest, const ReachEnvelope& reach,
+                            const HarvestRunOptions& options);
+
+}  // namespace eval
+}  // namespace cotton_rover

@@ -1,0 +1,48 @@
+#pragma once
+/// @file detection_metrics.h
+/// Detection quality over a set of images: precision and recall at a confidence threshold, and
+/// average precision at IoU 0.5 (PASCAL VOC 2010+ all-point interpolation), per class and
+/// their mean (mAP@0.5).  Matching as in VOC: detections in order of decreasing score, each
+/// matched to the unmatched ground-truth box of its class with the highest IoU >= the IoU
+/// threshold; a detection whose best box is already taken is a false positive.
+
+#include <map>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "cotton_rover/perception/nms.h"
+
+namespace cotton_rover {
+namespace perception {
+
+/// Ground truth and detections of one image.
+struct ImageDetections {
+  std::vector<cv::Rect2d> truth;    ///< ground-truth boxes [px]
+  std::vector<int> truth_class;     ///< one per box; empty = every box class 0
+  std::vector<Detection> detections;  ///< every detection, any score (AP uses them all)
+};
+
+/// Figures of one evaluation.
+struct DetectionMetrics {
+  int images = 0;
+  int truths = 0;                ///< ground-truth boxes
+  int detections = 0;            ///< detections at or above the threshold
+  int true_positives = 0;        ///< at the threshold
+  int false_positives = 0;       ///< at the threshold
+  double precision = 0.0;        ///< TP / detections at the threshold (0 when none)
+  double recall = 0.0;           ///< TP / truths (0 when no truth)
+  double map50 = 0.0;            ///< mean over classes with ground truth of their AP
+  std::map<int, double> ap50;    ///< per class
+};
+
+/// Average precision from a precision/recall curve (points in order of decreasing score),
+/// all-point interpolated: the area under the monotone precision envelope.
+double averagePrecision(const std::vector<double>& recall, const std::vector<double>& precision);
+
+/// Evaluate; precision and recall use detections with confidence >= `threshold`, AP uses all.
+DetectionMetrics evaluateDetections(const std::vector<ImageDetections>& images, double threshold,
+                                    double iou_threshold = 0.5);
+
+}  // namespace perception
+}  // namespace cotton_rover

@@ -1,0 +1,114 @@
+#pragma once
+/// @file detector.h
+/// Boll detector: any YOLOv3-family darknet model (YOLOv3, YOLOv3-tiny, ours) run through
+/// OpenCV DNN.  The frame is fitted into the network input (letterbox by default), every
+/// unconnected output layer is decoded (score = objectness x class probability, as OpenCV's
+/// region layer outputs it), boxes are mapped back to the frame and suppressed class-aware.
+///
+/// Note: OpenCV zeroes scores below the `thresh` of each [yolo] section of the cfg (default
+/// 0.2), so a confidence threshold below that has no effect unless the cfg lowers `thresh`.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "cotton_rover/common/params.h"
+#include "cotton_rover/perception/letterbox.h"
+#include "cotton_rover/perception/nms.h"
+
+namespace cotton_rover {
+namespace perception {
+
+/// Detector settings (group "detector" of config/boll_detector.yaml).
+struct DetectorParams {
+  std::string model_cfg = "config/models/boll_tiny.cfg";          ///< darknet cfg
+  std::string model_weights = "config/models/boll_tiny.weights";  ///< darknet weights
+  std::string class_names = "config/models/boll_tiny.names";      ///< one name per line
+  std::string backend = "default";    ///< default | opencv | cuda
+  std::string target = "cpu";         ///< cpu | cuda | cuda_fp16
+  double confidence_threshold = 0.5;  ///< keep detections scoring at least this
+  double nms_threshold = 0.45;        ///< IoU above which the weaker box of a class is dropped
+  std::string resize_mode = "letterbox";  ///< letterbox | stretch
+  int input_width = 0;                ///< [px] network input; 0 = the cfg's [net] width
+  int input_height = 0;               ///< [px] 0 = the cfg's [net] height
+  std::vector<double> classes;        ///< class ids to keep; empty = all
+
+  template <class V>
+  void visit(V& v) {
+    v.text("model_cfg", model_cfg, {},
+           "darknet .cfg; a relative path is relative to the package directory");
+    v.text("model_weights", model_weights, {},
+           "darknet .weights; a relative path is relative to the package directory");
+    v.text("class_names", class_names, {},
+           ".names file, one class per line; a relative path is relative to the package directory");
+    v.text("backend", backend, {"default", "opencv", "cuda"},
+           "OpenCV DNN backend (cuda needs an OpenCV built with CUDA, e.g. the Jetson's; "
+           "without it the CPU is used)");
+    v.text("target", target, {"cpu", "cuda", "cuda_fp16"}, "OpenCV DNN target device");
+    v.number("confidence_threshold", confidence_threshold, 0.0, 1.0, "1",
+             "keep detections with objectness x class probability at least this");
+    v.number("nms_threshold", nms_threshold, 0.0, 1.0, "1",
+             "IoU above which the lower-scoring box of the same class is suppressed");
+    v.text("resize_mode", resize_mode, {"letterbox", "stretch"},
+           "fit the frame into the network input keeping its aspect ratio (padding) or stretched");
+    v.integer("input_width", input_width, 0, 4096, "px",
+              "network input width, a multiple of 32; 0 = the cfg's [net] width");
+    v.integer("input_height", input_height, 0, 4096, "px",
+              "network input height, a multiple of 32; 0 = the cfg's [net] height");
+    v.numbers("classes", classes, 0, 0.0, 9999.0, "class id",
+              "class ids to report; empty = every class");
+  }
+  /// Range checks, plus input sizes that are multiples of 32 and whole class ids.
+  std::vector<std::string> validate() const;
+};
+
+/// `path` when absolute or when `base_dir` is empty, else base_dir/path.
+std::string resolvePath(const std::string& path, const std::string& base_dir);
+
+/// `params` with its three model paths resolved against `base_dir` (the package directory).
+DetectorParams resolveModelPaths(const DetectorParams& params, const std::string& base_dir);
+
+/// The detector.  Not thread-safe (one forward pass at a time).
+class Detector {
+ public:
+  /// Loads the model; throws std::runtime_error naming the files when it cannot (missing file,
+  /// unparsable cfg, a .weights size other than the cfg's layers need, .names not matching the
+  /// cfg's classes, bad params, a network that does not run at its input size).
+  explicit Detector(const DetectorParams& params);
+  ~Detector();
+  Detector(const Detector&) = delete;
+  Detector& operator=(const Detector&) = delete;
+
+  /// Detections in image pixels, best first, at the configured confidence threshold.  Empty for
+  /// an empty image or a depth other than 8 bit; 1- and 4-channel images are converted.
+  std::vector<Detection> detect(const cv::Mat& bgr);
+  /// Same with another confidence threshold (evaluation: AP needs low-scoring boxes too).
+  std::vector<Detection> detect(const cv::Mat& bgr, double confidence_threshold);
+
+  /// Raw output blobs of the unconnected output layers for `bgr` (rows: cx, cy, w, h normalised
+  /// to the network input, objectness, per-class scores).  `lb` receives the fitting used.
+  std::vector<cv::Mat> forward(const cv::Mat& bgr, Letterbox* lb = nullptr);
+
+  cv::Size inputSize() const { return input_size_; }
+  const std::vector<std::string>& classNames() const { return class_names_; }
+  /// Name of a class id ("class_<id>" when unknown).
+  std::string className(int class_id) const;
+  const DetectorParams& params() const { return params_; }
+  /// Human-readable backend / target in use, including a fallback to the CPU when the
+  /// requested backend is not available in this OpenCV build.
+  const std::string& backendDescription() const { return backend_description_; }
+
+ private:
+  struct Impl;  // the cv::dnn::Net (keeps opencv2/dnn.hpp out of this header)
+  DetectorParams params_;
+  std::unique_ptr<Impl> impl_;
+  std::vector<std::string> class_names_;
+  std::vector<bool> keep_class_;  // empty = keep all
+  cv::Size input_size_;
+  std::string backend_description_;
+};
+
+}  // namespace perception
+}  // namespace cotton_rover

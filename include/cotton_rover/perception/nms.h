@@ -1,0 +1,33 @@
+#pragma once
+/// @file nms.h
+/// Intersection over union and class-aware greedy non-maximum suppression.
+
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace cotton_rover {
+namespace perception {
+
+/// One detected object in image pixels.
+struct Detection {
+  cv::Rect2d box;          ///< [px] in the original frame
+  float confidence = 0.0f;  ///< objectness x class probability, 0..1
+  int class_id = 0;
+};
+
+/// Intersection over union of two boxes (0 when either is empty or not finite).
+double iou(const cv::Rect2d& a, const cv::Rect2d& b);
+
+/// Greedy NMS: boxes in order of decreasing score; a box is dropped when it overlaps a kept box
+/// of the same class with IoU > `iou_threshold`.  Returns the kept indices, best score first.
+/// `class_ids` may be empty (one class); otherwise it must have one entry per box.  Boxes with a
+/// non-finite score or box are dropped.
+std::vector<int> nmsIndices(const std::vector<cv::Rect2d>& boxes, const std::vector<float>& scores,
+                            const std::vector<int>& class_ids, double iou_threshold);
+
+/// NMS over detections (class-aware); the result is sorted by decreasing confidence.
+std::vector<Detection> nms(const std::vector<Detection>& detections, double iou_threshold);
+
+}  // namespace perception
+}  // namespace cotton_rover

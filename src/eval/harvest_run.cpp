@@ -1,0 +1,308 @@
+// The whole harvest in lock-step (see harvest_run.h).
+#include "cotton_rover/eval/harvest_run.h"
+
+#include "cotton_rover/control/field_path.h"
+#include "cotton_rover/eval/navigation_run.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <deque>
+#include <limits>
+#include <map>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <random>
+#include <stdexcept>
+
+namespace cotton_rover {
+namespace eval {
+
+namespace {
+
+/// A frame's tracked bolls, waiting for their delivery time.
+struct PendingFrame {
+  double deliver = 0.0;
+  double stamp = 0.0;
+  std::vector<task::BollTarget> bolls;
+};
+
+void applyNavigation(const task::NavigationRequest& r, control::Navigator& nav,
+                     const std::shared_ptr<const control::Path>& path) {
+  switch (r.command) {
+    case task::NavigationRequest::kFollow:
+      if (!nav.path()) nav.setPath(path);
+      nav.follow(r.max_speed);
+      break;
+    case task::NavigationRequest::kPause: nav.pause(); break;
+    case task::NavigationRequest::kResume: nav.resume(r.max_speed); break;
+    case task::NavigationRequest::kCreep: nav.creep(r.creep_distance, r.max_speed); break;
+    case task::NavigationRequest::kStop: nav.stop(); break;
+  }
+}
+
+sim::ManipulatorCommandInput toSim(const task::ManipulatorCommandOut& c) {
+  sim::ManipulatorCommandInput in;
+  in.action = c.action;
+  in.horizontal_steps = c.horizontal_steps;
+  in.horizontal_direction = c.horizontal_direction;
+  in.vertical_steps = c.vertical_steps;
+  in.vertical_direction = c.vertical_direction;
+  in.max_speed = c.max_speed;
+  in.vacuum = c.vacuum;
+  in.brush = c.brush;
+  return in;
+}
+
+}  // namespace
+
+std::vector<perception::Detection> truthDetections(const sim::StereoFrame& frame, double min_visible) {
+  std::vector<perception::Detection> out;
+  for (const sim::BollLabel& l : frame.left_labels) {
+    if (l.state != sim::BollState::kOpen || !(l.visible_fraction >= min_visible)) continue;
+    perception::Detection d;
+    d.box = l.box;
+    d.confidence = static_cast<float>(std::min(1.0, l.visible_fraction));
+    d.class_id = 0;
+    out.push_back(d);
+  }
+  // Best first, like the detector's output.
+  std::stable_sort(out.begin(), out.end(), [](const perception::Detection& a, const perception::Detection& b) {
+    return a.confidence > b.confidence;
+  });
+  return out;
+}
+
+control::Path harvestPathForScenario(const sim::WorldParams& world, const control::NavigationConfig& nav,
+                                     double lead_in) {
+  control::FieldDescription f = fieldFromScenario(world, nav);
+  f.origin_x -= lead_in * std::cos(f.heading);
+  f.origin_y -= lead_in * std::sin(f.heading);
+  f.row_length += lead_in;
+  control::Path path = control::generateFieldPath(f, nav.navigator.geometry, nav.navigator.path.curvature_window);
+  path.metadata["source"] = "the scenario's rows with a " + std::to_string(lead_in) + " m lead-in (evaluate_harvest)";
+  return path;
+}
+
+HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control::NavigationConfig& nav,
+                            std::shared_ptr<const control::Path> path,
+                            const perception::BollPerceptionParams& perception_params,
+                            const task::HarvestParams& harvest_params, const ReachEnvelope& reach,
+                            const HarvestRunOptions& opt) {
+  const auto nav_errors = nav.validate();
+  if (!nav_errors.empty())
+    throw std::invalid_argument("bad navigation parameters:\n" + common::joinErrors(nav_errors));
+  if (!path) throw std::invalid_argument("no path");
+  const std::clock_t cpu0 = std::clock();
+
+  sim::WorldParams wp = world_params;
+  wp.camera.enabled = true;
+  // The detector finds the bolls; with truth_detections the renderer's boxes replace it.
+  wp.camera.labels = opt.truth_detections;
+  sim::World world(wp);
+  control::Navigator navigator(nav.navigator);
+  const auto path_errors = navigator.setPath(path);
+  if (!path_errors.empty())
+    throw std::invalid_argument("the navigator refuses the path:\n" + common::joinErrors(path_errors));
+  std::unique_ptr<perception::BollPerception> perception_ptr =
+      opt.truth_detections
+          ? std::make_unique<perception::BollPerception>(perception_params, nullptr)
+          : std::make_unique<perception::BollPerception>(perception_params);
+  perception::BollPerception& perception = *perception_ptr;
+  task::HarvestMachine machine(harvest_params);
+
+  task::ManipulatorAxes axes;
+  axes.horizontal_steps_per_metre = wp.manipulator.horizontal.stepsPerMetre();
+  axes.vertical_steps_per_metre = wp.manipulator.vertical.stepsPerMetre();
+  axes.horizontal_travel = wp.manipulator.horizontal.travel;
+  axes.vertical_travel = wp.manipulator.vertical.travel;
+  task::ManipulatorCommander commander(axes);
+
+  // Fixed mounts: left optical frame and manipulator_link in base_link.
+  const Eigen::Isometry3d base_from_left = sim::opticalInBase(wp.camera, false);
+  Eigen::Isometry3d base_from_manip = Eigen::Isometry3d::Identity();
+  base_from_manip.translation() = Eigen::Vector3d(wp.manipulator.base_position[0], wp.manipulator.base_position[1],
+                                                  wp.manipulator.base_position[2]);
+  const Eigen::Isometry3d manip_from_left = base_from_manip.inverse() * base_from_left;
+  const sim::CameraInfo li = sim::makeCameraInfo(wp.camera, false);
+  const sim::CameraInfo ri = sim::makeCameraInfo(wp.camera, true);
+  const perception::StereoCamera cam =
+      perception::StereoCamera::fromCameraInfo(li.K.data(), ri.P.data(), li.width, li.height);
+
+  std::vector<sim::BollState> start_states;
+  for (const auto& b : world.field().bolls()) start_states.push_back(b.state);
+
+  std::mt19937_64 rng(opt.noise_seed);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  const double period = 1.0 / nav.update_rate;
+  const double t0 = world.time();
+  PathErrorTracker tracker(path, nav.navigator.pursuit.acquire_heading);
+  std::vector<ErrorSample> samples;
+  double max_along = 0.0;  // distance covered: the farthest point reached along the row
+  HarvestRunResult r;
+
+  sim::DriveControllerStatus drive;
+  bool have_drive = false;
+  sim::ManipulatorControllerStatus manip;
+  bool have_manip = false;
+  task::NavigationInput nav_in;
+  std::deque<PendingFrame> pending;
+  task::HarvestInputs in;
+  double perception_seconds = 0.0;
+  std::map<uint32_t, double> dbg_vis;  // DEBUG
+  machine.start();
+
+  while (true) {
+    const double t = world.time();
+    const sim::RoverTruth truth = world.truth();
+    for (const auto& s : world.drainDriveStatus()) {
+      drive = s;
+      have_drive = true;
+    }
+    for (const auto& s : world.drainManipulatorStatus()) {
+      manip = s;
+      have_manip = true;
+    }
+    r.pick_events += static_cast<int>(world.drainPickEvents().size());
+
+    // Perception on every new frame, with the (optionally noisy) pose of the rover at capture.
+    for (const sim::StereoFrame& f : world.drainCameraFrames()) {
+    for (const auto& l : f.left_labels) dbg_vis[l.boll_id] = std::max(dbg_vis[l.boll_id], l.visible_fraction);
+      Eigen::Isometry3d map_from_base = truth.base_in_map;
+      if (opt.pose_noise > 0.0)
+        map_from_base.translation() += opt.pose_noise * Eigen::Vector3d(gauss(rng), gauss(rng), 0.0);
+      const double stamp = f.stamp_ns * 1e-9;
+      const auto c0 = std::chrono::steady_clock::now();
+      const Eigen::Isometry3d map_from_left = map_from_base * base_from_left;
+      const perception::FrameResult fr =
+          opt.truth_detections
+              ? perception.processDetections(stamp, truthDetections(f, opt.truth_min_visible), f.left, f.right, cam,
+                                             map_from_left, manip_from_left)
+              : perception.process(stamp, f.left, f.right, cam, map_from_left, manip_from_left);
+      perception_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
+      ++r.frames;
+      if (std::getenv("D_DEBUG2") && stamp > 5.5 && stamp < 7.0) {  // DEBUG
+        std::fprintf(stderr, "FRAME %.2f ok %d n %zu\n", stamp, fr.ok, fr.bolls.size());
+        for (const auto& b : fr.bolls)
+          std::fprintf(stderr, "  box %.0f %.0f %.0f %.0f sv %d %s tid %u pos %.3f %.3f %.3f\n", b.box.x, b.box.y,
+                       b.box.width, b.box.height, b.stereo_valid, b.stereo_reason.c_str(), b.track_id,
+                       b.position_target.x(), b.position_target.y(), b.position_target.z());
+      }
+      if (!fr.ok) continue;
+      PendingFrame p;
+      p.stamp = stamp;
+      p.deliver = stamp + opt.detection_latency;
+      for (const auto& b : fr.bolls) {
+        if (!b.stereo_valid || b.track_id == 0) continue;
+        task::BollTarget target;
+        target.id = b.track_id;
+        target.position = b.position_target;
+        target.times_seen = b.times_seen;
+        p.bolls.push_back(target);
+      }
+      pending.push_back(std::move(p));
+    }
+    while (!pending.empty() && pending.front().deliver <= t + 1e-9) {
+      in.bolls = std::move(pending.front().bolls);
+      in.bolls_stamp = pending.front().stamp;
+      pending.pop_front();
+    }
+
+    // Steering on the (noisy) true pose.
+    control::NavigatorInput ni;
+    ni.time = t;
+    ni.pose = truth.drive.front;
+    if (opt.pose_noise > 0.0) {
+      ni.pose.x += opt.pose_noise * gauss(rng);
+      ni.pose.y += opt.pose_noise * gauss(rng);
+    }
+    ni.pose_time = t;
+    if (have_drive) {
+      ni.speed = drive.speed;
+      ni.odometer = nav.encoder.odometer(drive.encoder_left_ticks, drive.encoder_right_ticks);
+      ni.articulation = drive.articulation;
+      ni.drive_ok = (drive.faults & ~static_cast<uint16_t>(sim::kDriveFaultWatchdog)) == 0;
+    }
+    const control::NavigatorOutput nav_out = navigator.update(ni);
+    nav_in.valid = true;
+    nav_in.state = static_cast<task::NavState>(nav_out.status.state);
+    nav_in.progress = nav_out.status.progress;
+    nav_in.path_length = nav_out.status.path_length;
+    nav_in.stamp = t;
+
+    // The task.
+    in.now = t;
+    in.nav = nav_in;
+    if (have_manip) {
+      in.manip.valid = true;
+      in.manip.link_ok = true;
+      // The watchdog bit is set until the first command arrives: not a fault of the arm.
+      in.manip.faults = manip.faults & ~static_cast<uint16_t>(sim::kManipFaultWatchdog);
+      in.manip.homed = manip.homed;
+      in.manip.busy = manip.busy;
+      in.manip.horizontal = manip.horizontal_position;
+      in.manip.vertical = manip.vertical_position;
+      in.manip.vacuum = manip.vacuum;
+      in.manip.brush = manip.brush;
+      in.manip.stamp = manip.stamp_ns * 1e-9;
+    }
+    const task::HarvestOutputs out = machine.update(in);
+    if (out.nav) applyNavigation(*out.nav, navigator, path);
+    world.setManipulatorCommand(
+        toSim(commander.command(out.manip, manip.horizontal_position_steps, manip.vertical_position_steps,
+                                manip.busy)));
+    if (opt.keep_log) r.events.insert(r.events.end(), out.events.begin(), out.events.end());
+
+    // The drive command of this step (after the task's navigation command took effect next step).
+    sim::DriveCommandInput cmd;
+    cmd.enable = nav_out.command.enable;
+    cmd.throttle = nav_out.command.throttle;
+    cmd.swashplate = nav_out.command.swashplate;
+    cmd.articulation = nav_out.command.articulation;
+    cmd.speed_setpoint = nav_out.command.speed_setpoint;
+    world.setDriveCommand(cmd);
+
+    ErrorSample e;
+    if (tracker.add(t - t0, truth.drive.front, e) == PathErrorTracker::Where::kOnPath) {
+      samples.push_back(e);
+    }
+    const Eigen::Vector2d rel =
+        Eigen::Vector2d(truth.drive.front.x, truth.drive.front.y) - world.field().rowStart(0);
+    max_along = std::max(max_along, rel.dot(world.field().rowDirection()));
+
+    r.status = out.status;
+    r.duration = t - t0;
+    const std::string state = machine.activeState();
+    const bool ended = out.status.state.rfind("FINISHED", 0) == 0 || out.status.state.rfind("FAULT", 0) == 0 ||
+                       (!out.status.running && t - t0 > 1.0);
+    if (ended || t - t0 >= opt.timeout) {
+      r.final_state = out.status.state;
+      r.finished = out.status.state.rfind("FINISHED", 0) == 0;
+      r.message = r.finished ? "finished" : (ended ? out.status.fault : "timeout after " + std::to_string(opt.timeout) + " s");
+      if (std::getenv("D_DEBUG")) {  // DEBUG
+        for (const auto& fb : bollFates(world.field(), start_states, 0, reach)) {
+          if (fb.start != sim::BollState::kOpen) continue;
+          std::fprintf(stderr, "FATE %u reach %d end %d pos %.3f %.3f %.3f maxvis %.2f att %d\n", fb.id, fb.reachable,
+                       static_cast<int>(fb.end), fb.position.x(), fb.position.y(), fb.position.z(),
+                       dbg_vis.count(fb.id) ? dbg_vis[fb.id] : -1.0, [&] { for (const auto& bb : world.field().bolls()) if (bb.id == fb.id) return bb.attempts; return -1; }());
+        }
+      }
+      r.picking = pickingTable(bollFates(world.field(), start_states, 0, reach), wp.pick,
+                               harvest_params.max_attempts, t - t0, max_along);
+      break;
+    }
+    world.advance(period);
+  }
+  r.navigation = segmentTable(samples, *path);
+  r.log = machine.transitionLog();
+  r.transitions = static_cast<int>(r.log.size());
+  if (!opt.keep_log) r.log.clear();
+  r.perception_ms = r.frames > 0 ? 1e3 * perception_seconds / r.frames : 0.0;
+  r.wall_seconds = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+  return r;
+}
+
+}  // namespace eval
+}  // namespace cotton_rover

@@ -1,0 +1,120 @@
+// Precision, recall and VOC all-point AP@0.5 (see detection_metrics.h).
+#include "cotton_rover/perception/detection_metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+namespace cotton_rover {
+namespace perception {
+
+namespace {
+int truthClass(const ImageDetections& im, size_t k) {
+  return im.truth_class.size() == im.truth.size() ? im.truth_class[k] : 0;
+}
+
+/// Per detection (image, index), in order of decreasing score, whether it is a true positive.
+struct Scored {
+  float score;
+  size_t image, index;
+};
+
+std::vector<std::pair<float, bool>> matchClass(const std::vector<ImageDetections>& images, int cls,
+                                               double iou_threshold, double min_score) {
+  std::vector<Scored> order;
+  for (size_t i = 0; i < images.size(); ++i)
+    for (size_t k = 0; k < images[i].detections.size(); ++k) {
+      const Detection& d = images[i].detections[k];
+      if (d.class_id == cls && std::isfinite(d.confidence) && d.confidence >= min_score)
+        order.push_back({d.confidence, i, k});
+    }
+  std::stable_sort(order.begin(), order.end(),
+                   [](const Scored& a, const Scored& b) { return a.score > b.score; });
+  std::vector<std::vector<bool>> taken(images.size());
+  for (size_t i = 0; i < images.size(); ++i) taken[i].assign(images[i].truth.size(), false);
+  std::vector<std::pair<float, bool>> out;
+  for (const Scored& s : order) {
+    const ImageDetections& im = images[s.image];
+    double best = 0.0;
+    int best_k = -1;
+    for (size_t k = 0; k < im.truth.size(); ++k) {
+      if (truthClass(im, k) != cls) continue;
+      const double o = iou(im.detections[s.index].box, im.truth[k]);
+      if (o > best) {
+        best = o;
+        best_k = static_cast<int>(k);
+      }
+    }
+    bool tp = false;
+    if (best_k >= 0 && best >= iou_threshold && !taken[s.image][best_k]) {
+      taken[s.image][best_k] = true;
+      tp = true;
+    }
+    out.emplace_back(s.score, tp);
+  }
+  return out;
+}
+}  // namespace
+
+double averagePrecision(const std::vector<double>& recall, const std::vector<double>& precision) {
+  if (recall.empty() || recall.size() != precision.size()) return 0.0;
+  std::vector<double> r{0.0}, p{0.0};
+  r.insert(r.end(), recall.begin(), recall.end());
+  p.insert(p.end(), precision.begin(), precision.end());
+  r.push_back(1.0);
+  p.push_back(0.0);
+  for (size_t i = p.size() - 1; i > 0; --i) p[i - 1] = std::max(p[i - 1], p[i]);
+  double ap = 0.0;
+  for (size_t i = 1; i < r.size(); ++i) ap += (r[i] - r[i - 1]) * p[i];
+  return ap;
+}
+
+DetectionMetrics evaluateDetections(const std::vector<ImageDetections>& images, double threshold,
+                                    double iou_threshold) {
+  DetectionMetrics m;
+  m.images = static_cast<int>(images.size());
+  std::map<int, int> truths_per_class;
+  std::set<int> classes;
+  for (const auto& im : images) {
+    for (size_t k = 0; k < im.truth.size(); ++k) ++truths_per_class[truthClass(im, k)];
+    for (const auto& d : im.detections) classes.insert(d.class_id);
+    m.truths += static_cast<int>(im.truth.size());
+  }
+  for (const auto& kv : truths_per_class) classes.insert(kv.first);
+
+  double ap_sum = 0.0;
+  int ap_classes = 0;
+  for (const int cls : classes) {
+    const int n_truth = truths_per_class.count(cls) ? truths_per_class[cls] : 0;
+    // Precision / recall at the threshold (matching only among detections above it).
+    for (const auto& [score, tp] : matchClass(images, cls, iou_threshold, threshold)) {
+      (void)score;
+      ++m.detections;
+      if (tp) ++m.true_positives;
+      else ++m.false_positives;
+    }
+    if (n_truth == 0) continue;
+    // AP over every detection.
+    const auto all = matchClass(images, cls, iou_threshold, -1e30);
+    std::vector<double> rec, prec;
+    int tp = 0, fp = 0;
+    for (const auto& [score, is_tp] : all) {
+      (void)score;
+      if (is_tp) ++tp;
+      else ++fp;
+      rec.push_back(static_cast<double>(tp) / n_truth);
+      prec.push_back(static_cast<double>(tp) / (tp + fp));
+    }
+    const double ap = averagePrecision(rec, prec);
+    m.ap50[cls] = ap;
+    ap_sum += ap;
+    ++ap_classes;
+  }
+  m.precision = m.detections ? static_cast<double>(m.true_positives) / m.detections : 0.0;
+  m.recall = m.truths ? static_cast<double>(m.true_positives) / m.truths : 0.0;
+  m.map50 = ap_classes ? ap_sum / ap_classes : 0.0;
+  return m;
+}
+
+}  // namespace perception
+}  // namespace cotton_rover

@@ -1,0 +1,230 @@
+// evaluate harvest: the whole harvest in lock-step on the simulated field, faster than real time,
+// no ROS (eval::runHarvest: renderer -> detector/stereo/tracker -> harvest state machine ->
+// navigator and manipulator controller model); prints the paper's picking table beside its
+// navigation table, from the simulator's ground truth.
+//
+//   evaluate_harvest [--scenario FILE] [--navigation FILE] [--detector FILE] [--harvest FILE]
+//       [--set key=value]... [--json OUT] [--timeout S] [--latency S] [--pose-noise M]
+//       [--truth-detections] [--log]
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <sys/stat.h>
+#include <vector>
+
+#include "cotton_rover/common/yaml_param_reader.h"
+#include "cotton_rover/eval/harvest_run.h"
+#include "cotton_rover/eval/navigation_run.h"
+#include "cotton_rover/eval/override_reader.h"
+#include "cotton_rover/perception/detector_config.h"
+#include "cotton_rover/task/harvest_config.h"
+
+namespace cm = cotton_rover::common;
+namespace cc = cotton_rover::control;
+namespace ev = cotton_rover::eval;
+namespace cs = cotton_rover::sim;
+namespace cp = cotton_rover::perception;
+namespace ct = cotton_rover::task;
+
+namespace {
+
+int usage(const std::string& error) {
+  if (!error.empty()) std::cerr << "evaluate harvest: " << error << "\n";
+  std::cerr << "usage: evaluate harvest [--scenario FILE] [--navigation FILE] [--detector FILE]\n"
+               "         [--harvest FILE] [--set key=value]... [--json OUT] [--timeout S]\n"
+               "         [--latency S] [--pose-noise M] [--lead-in M] [--truth-detections] [--log]\n"
+               "  --scenario    simulator scenario (default config/scenarios/paper_picking.yaml)\n"
+               "  --navigation  navigation parameters (default config/navigation.yaml); the path is\n"
+               "                generated from the scenario's rows\n"
+               "  --detector    boll detector parameters (default config/boll_detector.yaml)\n"
+               "  --harvest     harvest parameters (default config/harvest.yaml)\n"
+               "  --set         override a key: harvest/<key>, detector/<key> (e.g.\n"
+               "                detector/detector/confidence_threshold=0.4), navigation/<key>,\n"
+               "                scenario/<key> (e.g. scenario/seed=7)\n"
+               "  --latency     capture-to-task delay of the detections [s] (default 0.1)\n"
+               "  --lead-in     path before the first row [m] (default 1.2: the rover starts 1 m before it)\n"
+               "  --truth-detections  the renderer's boxes of the open bolls (visible >= 0.3) instead\n"
+               "                of the detector (stereo and tracker still run): fast tuning runs\n"
+               "  --log         print every state transition\n";
+  return 2;
+}
+
+bool exists(const std::string& f) {
+  struct stat st;
+  return stat(f.c_str(), &st) == 0;
+}
+
+std::string defaultFile(const std::string& rel) {
+#ifdef COTTON_ROVER_SOURCE_DIR
+  if (!exists(rel) && exists(std::string(COTTON_ROVER_SOURCE_DIR) + "/" + rel))
+    return std::string(COTTON_ROVER_SOURCE_DIR) + "/" + rel;
+#endif
+  return rel;
+}
+
+std::string packageDir(const std::string& config_file) {
+  // config/<x>.yaml -> the package directory
+  const size_t slash = config_file.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? "." : config_file.substr(0, slash);
+  return dir + "/..";
+}
+
+/// Load `file` into `params` with the overrides of `prefix`; appends problems to `errors`.
+template <class P>
+void loadWith(const std::string& file, const std::string& prefix,
+              const std::map<std::string, std::string>& all, std::map<std::string, bool>& used,
+              P& params, std::vector<std::string>& errors, bool world = false) {
+  std::map<std::string, std::string> mine;
+  for (const auto& [k, v] : all)
+    if (k.rfind(prefix, 0) == 0) mine[k.substr(prefix.size())] = v;
+  const auto base = cm::YamlParamReader::fromFile(file);
+  ev::OverrideReader reader(base, mine);
+  std::vector<std::string> e;
+  if constexpr (std::is_same<P, cs::WorldParams>::value) e = cs::loadWorldParams(reader, params);
+  else e = cm::loadParams(reader, params);
+  (void)world;
+  for (const auto& x : e) errors.push_back(file + ": " + x);
+  errors.insert(errors.end(), reader.errors().begin(), reader.errors().end());
+  for (const auto& k : reader.used()) used[prefix + k] = true;
+}
+
+std::string jsonString(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\', o += c;
+    else if (c == '\n') o += "\\n";
+    else if (static_cast<unsigned char>(c) < 0x20) o += ' ';
+    else o += c;
+  }
+  return o + "\"";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string scenario = defaultFile("config/scenarios/paper_picking.yaml");
+  std::string nav_file = defaultFile("config/navigation.yaml");
+  std::string det_file = defaultFile("config/boll_detector.yaml");
+  std::string harvest_file = defaultFile("config/harvest.yaml");
+  std::string json;
+  std::vector<std::string> sets;
+  ev::HarvestRunOptions opt;
+  bool print_log = false;
+  double lead_in = 1.2;  // [m] the scenario starts the rover 1 m before the row
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const auto next = [&](std::string& out) {
+      if (i + 1 >= argc) return false;
+      out = argv[++i];
+      return true;
+    };
+    std::string v;
+    if (a == "--scenario" && next(v)) scenario = v;
+    else if (a == "--navigation" && next(v)) nav_file = v;
+    else if (a == "--detector" && next(v)) det_file = v;
+    else if (a == "--harvest" && next(v)) harvest_file = v;
+    else if (a == "--json" && next(v)) json = v;
+    else if (a == "--set" && next(v)) sets.push_back(v);
+    else if (a == "--timeout" && next(v)) opt.timeout = std::stod(v);
+    else if (a == "--latency" && next(v)) opt.detection_latency = std::stod(v);
+    else if (a == "--pose-noise" && next(v)) opt.pose_noise = std::stod(v);
+    else if (a == "--log") print_log = true;
+    else if (a == "--truth-detections") opt.truth_detections = true;
+    else if (a == "--lead-in" && next(v)) lead_in = std::stod(v);
+    else if (a == "-h" || a == "--help") return usage("");
+    else return usage("unknown or incomplete argument " + a);
+  }
+
+  std::map<std::string, std::string> all;
+  std::string error;
+  for (const auto& s : sets)
+    if (!ev::parseOverride(s, all, error)) return usage(error);
+  std::map<std::string, bool> used;
+  std::vector<std::string> errors;
+  cs::WorldParams world;
+  cc::NavigationConfig nav;
+  cp::BollDetectorConfig det;
+  ct::HarvestNodeConfig harvest;
+  try {
+    loadWith(scenario, "scenario/", all, used, world, errors);
+    loadWith(nav_file, "navigation/", all, used, nav, errors);
+    loadWith(det_file, "detector/", all, used, det, errors);
+    loadWith(harvest_file, "harvest/", all, used, harvest, errors);
+  } catch (const std::exception& e) {
+    std::cerr << "evaluate harvest: " << e.what() << "\n";
+    return 1;
+  }
+  for (const auto& [k, v] : all)
+    if (!used.count(k)) errors.push_back("--set " + k + "=" + v + ": no such key (prefix harvest/, detector/, navigation/ or scenario/)");
+  if (!errors.empty()) {
+    std::cerr << "evaluate harvest: bad parameters:\n" << cm::joinErrors(errors) << "\n";
+    return 1;
+  }
+  det.resolvePaths(packageDir(det_file));
+
+  ev::ReachEnvelope reach;
+  reach.base_y = world.manipulator.base_position[1];
+  reach.base_z = world.manipulator.base_position[2];
+  reach.horizontal_reach = harvest.harvest.horizontal_reach;
+  reach.vertical_travel = std::min(harvest.harvest.vertical_max, world.manipulator.vertical.travel);
+
+  ev::HarvestRunResult r;
+  std::shared_ptr<const cc::Path> path;
+  try {
+    path = std::make_shared<cc::Path>(ev::harvestPathForScenario(world, nav, lead_in));
+    std::printf("evaluate harvest: %s, seed %d; path %.2f m: the scenario's rows with a lead-in; model %s\n",
+                scenario.c_str(), world.seed, path->length(),
+                opt.truth_detections ? "none (truth detections)" : det.perception.detector.model_weights.c_str());
+    std::fflush(stdout);
+    r = ev::runHarvest(world, nav, path, det.perception, harvest.harvest, reach, opt);
+  } catch (const std::exception& e) {
+    std::cerr << "evaluate harvest: " << e.what() << "\n";
+    return 1;
+  }
+  if (print_log) {
+    for (const auto& t : r.log)
+      std::printf("  %8.3f  %-28s --%s--> %-28s %s\n", t.stamp, t.from.c_str(), t.outcome.c_str(), t.to.c_str(),
+                  t.reason.c_str());
+    std::printf("\nevents (but transitions and detections):\n");
+    for (const auto& e : r.events)
+      if (e.type != ct::HarvestEvent::kTransition && e.type != ct::HarvestEvent::kBollDetected)
+        std::printf("  %8.3f  %-10s %s\n", e.stamp, ct::eventTypeName(e.type), e.text.c_str());
+  }
+  std::printf("\n%s", ev::formatPickingTable(r.picking).c_str());
+  std::printf("\nNavigation: absolute path error [m] of the true base_link\n%s",
+              ev::formatTable2(r.navigation).c_str());
+  std::printf("\nharvest: %s (state %s: %s) after %.1f s of sim time; the machine counted %u picked, %u failed, "
+              "%u attempted of %u detected\n",
+              r.finished ? "FINISHED" : "NOT finished", r.final_state.c_str(), r.message.c_str(), r.duration,
+              r.status.bolls_picked,
+              r.status.bolls_failed, r.status.bolls_attempted, r.status.bolls_detected);
+  std::printf("perception: %d frames, %.1f ms per frame (detector + stereo + tracker); %d transitions; "
+              "run took %.1f s of CPU (%.1fx real time)\n",
+              r.frames, r.perception_ms, r.transitions, r.wall_seconds,
+              r.wall_seconds > 0 ? r.duration / r.wall_seconds : 0.0);
+  if (!json.empty()) {
+    std::ofstream o(json);
+    const auto& t = r.picking;
+    o << "{\n  \"scenario\": " << jsonString(scenario) << ",\n  \"seed\": " << world.seed
+      << ",\n  \"finished\": " << (r.finished ? "true" : "false") << ",\n  \"message\": " << jsonString(r.message)
+      << ",\n  \"asr\": " << t.asr << ",\n  \"mrr\": " << t.mrr << ",\n  \"seconds_per_boll\": " << t.seconds_per_boll
+      << ",\n  \"bolls_present\": " << t.present << ",\n  \"bolls_picked\": " << t.picked
+      << ",\n  \"bolls_reached\": " << t.reached << ",\n  \"bolls_left\": " << t.left
+      << ",\n  \"bolls_reachable\": " << t.reachable << ",\n  \"asr_reachable\": " << t.asr_reachable
+      << ",\n  \"mrr_reachable\": " << t.mrr_reachable << ",\n  \"asr_ceiling\": " << t.asr_ceiling
+      << ",\n  \"duration\": " << t.duration << ",\n  \"distance\": " << t.distance
+      << ",\n  \"navigation_mean\": " << (r.navigation.empty() ? 0.0 : r.navigation.front().stats.mean)
+      << ",\n  \"navigation_max\": " << (r.navigation.empty() ? 0.0 : r.navigation.front().stats.max)
+      << ",\n  \"frames\": " << r.frames << ",\n  \"perception_ms\": " << r.perception_ms
+      << ",\n  \"machine_picked\": " << r.status.bolls_picked << ",\n  \"wall_seconds\": " << r.wall_seconds
+      << "\n}\n";
+    if (!o) {
+      std::cerr << "evaluate harvest: cannot write " << json << "\n";
+      return 1;
+    }
+  }
+  return r.finished ? 0 : 1;
+}

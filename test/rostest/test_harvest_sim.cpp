@@ -1,0 +1,124 @@
+// harvest_sim.test: the whole stack harvests the first 1.5 m of the picking row: the harvest
+// machine reaches FINISHED, the simulator's ground truth shows picked bolls (as many as the
+// machine counted, give or take its verification), the rover is at the end of the path, and the
+// last manipulator commands hold the arm still with the vacuum off.
+#include <gtest/gtest.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+
+#include <cstdio>
+#include <functional>
+#include <mutex>
+#include <set>
+#include <string>
+
+#include "cotton_rover/BollTruthArray.h"
+#include "cotton_rover/HarvestState.h"
+#include "cotton_rover/ManipulatorCommand.h"
+#include "cotton_rover/StateMachineStructure.h"
+
+using cotton_rover::BollTruth;
+using cotton_rover::BollTruthArray;
+using cotton_rover::HarvestState;
+using cotton_rover::ManipulatorCommand;
+using cotton_rover::StateMachineStructure;
+
+namespace {
+
+std::mutex mutex;
+HarvestState state;
+bool have_state = false;
+bool was_running = false;
+std::set<std::string> states_seen;
+BollTruthArray bolls;
+ros::Time bolls_stamp;
+nav_msgs::Odometry truth;
+ManipulatorCommand command;
+StateMachineStructure structure;
+int moves = 0;
+
+bool waitFor(const std::function<bool()>& done, double wall_seconds) {
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(wall_seconds);
+  while (ros::ok() && ros::WallTime::now() < end) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (done()) return true;
+    }
+    ros::WallDuration(0.1).sleep();
+  }
+  std::lock_guard<std::mutex> lock(mutex);
+  return done();
+}
+
+}  // namespace
+
+void onState(const HarvestState::ConstPtr& m) {
+  std::lock_guard<std::mutex> lock(mutex);
+  state = *m;
+  have_state = true;
+  was_running |= m->running;
+  states_seen.insert(m->state);
+}
+void onBolls(const BollTruthArray::ConstPtr& m) {
+  std::lock_guard<std::mutex> lock(mutex);
+  bolls = *m;
+  bolls_stamp = m->header.stamp;
+}
+void onTruth(const nav_msgs::Odometry::ConstPtr& m) {
+  std::lock_guard<std::mutex> lock(mutex);
+  truth = *m;
+}
+void onCommand(const ManipulatorCommand::ConstPtr& m) {
+  std::lock_guard<std::mutex> lock(mutex);
+  command = *m;
+  moves += m->action == ManipulatorCommand::ACTION_MOVE;
+}
+void onStructure(const StateMachineStructure::ConstPtr& m) {
+  std::lock_guard<std::mutex> lock(mutex);
+  structure = *m;
+}
+
+TEST(HarvestSim, PicksBollsAndFinishesThePath) {
+  ros::NodeHandle nh;
+  ros::Subscriber s1 = nh.subscribe("harvest/state", 50, onState);
+  ros::Subscriber s2 = nh.subscribe("ground_truth/bolls", 2, onBolls);
+  ros::Subscriber s3 = nh.subscribe("ground_truth/odom", 5, onTruth);
+  ros::Subscriber s4 = nh.subscribe("manipulator/command", 50, onCommand);
+  ros::Subscriber s5 = nh.subscribe("harvest/structure", 5, onStructure);
+
+  ASSERT_TRUE(waitFor([] { return have_state && !structure.states.empty(); }, 60.0))
+      << "no harvest/state or harvest/structure";
+  ASSERT_TRUE(waitFor([] { return was_running; }, 90.0)) << "the harvest never started: " << state.state;
+  ASSERT_TRUE(waitFor([] { return !state.running; }, 200.0))
+      << "still " << state.state << " after 200 s; picked " << state.bolls_picked;
+  std::lock_guard<std::mutex> lock(mutex);
+  EXPECT_EQ(state.state.rfind("FINISHED", 0), 0u) << state.state << " fault: " << state.fault;
+  EXPECT_TRUE(state.fault.empty()) << state.fault;
+  int picked = 0, reached = 0;
+  for (const BollTruth& b : bolls.bolls) {
+    picked += b.state == BollTruth::STATE_PICKED;
+    reached += b.state != BollTruth::STATE_OPEN && b.state != BollTruth::STATE_CLOSED;
+  }
+  std::printf("harvest on sim.launch: %s after %.1f s, machine: %u picked / %u attempted / %u failed "
+              "of %u detected; truth: %d picked, %d reached; %d moves; rover at x = %.2f m; %zu states seen\n",
+              state.state.c_str(), state.elapsed, state.bolls_picked, state.bolls_attempted, state.bolls_failed,
+              state.bolls_detected, picked, reached, moves, truth.pose.pose.position.x, states_seen.size());
+  EXPECT_GE(picked, 5) << "too few bolls picked on the stretch";
+  EXPECT_GE(state.bolls_picked, 5u);
+  EXPECT_LE(std::abs(int(state.bolls_picked) - picked), 3) << "the machine's count disagrees with the truth";
+  EXPECT_NEAR(truth.pose.pose.position.x, 1.5, 0.3) << "the rover is not at the end of the path";
+  EXPECT_GE(states_seen.size(), 5u) << "the machine went through too few states";
+  EXPECT_GT(moves, 5);
+  EXPECT_FALSE(command.vacuum) << "vacuum left on after the harvest";
+  EXPECT_NE(command.action, ManipulatorCommand::ACTION_MOVE);
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_harvest_sim");
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  const int rc = RUN_ALL_TESTS();
+  spinner.stop();
+  return rc;
+}

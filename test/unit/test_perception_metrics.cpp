@@ -1,0 +1,69 @@
+// Precision, recall and VOC all-point AP@0.5 on a hand-made case.
+#include <gtest/gtest.h>
+
+#include "cotton_rover/perception/detection_metrics.h"
+
+using namespace cotton_rover::perception;
+
+namespace {
+Detection det(double x, double y, float score, int cls = 0) {
+  return Detection{cv::Rect2d(x, y, 20, 20), score, cls};
+}
+}  // namespace
+
+TEST(DetectionMetrics, HandMadeCase) {
+  // Image A: truths T1 (0,0) and T2 (100,0); image B: truth T3 (50,50).
+  ImageDetections a, b;
+  a.truth = {cv::Rect2d(0, 0, 20, 20), cv::Rect2d(100, 0, 20, 20)};
+  b.truth = {cv::Rect2d(50, 50, 20, 20)};
+  a.detections = {det(0, 0, 0.9f),     // TP on T1
+                  det(300, 300, 0.8f),  // FP: nothing there
+                  det(2, 1, 0.7f),      // FP: duplicate of T1 (IoU 0.75 but T1 is taken)
+                  det(101, 1, 0.3f)};   // TP on T2 (IoU 0.9)
+  b.detections = {det(52, 50, 0.6f)};   // TP on T3 (IoU 0.82)
+  // Ranked: TP FP FP TP TP -> recall 1/3 1/3 1/3 2/3 1, precision 1 1/2 1/3 1/2 3/5;
+  // envelope 1 .6 .6 .6 .6 -> AP = 1/3 * 1 + 1/3 * 0.6 + 1/3 * 0.6.
+  const DetectionMetrics m = evaluateDetections({a, b}, 0.5);
+  EXPECT_EQ(m.images, 2);
+  EXPECT_EQ(m.truths, 3);
+  EXPECT_NEAR(m.map50, (1.0 + 0.6 + 0.6) / 3.0, 1e-12);
+  EXPECT_NEAR(m.ap50.at(0), m.map50, 1e-12);
+  // At 0.5: 4 detections, TP 2 -> precision 0.5, recall 2/3.
+  EXPECT_EQ(m.detections, 4);
+  EXPECT_EQ(m.true_positives, 2);
+  EXPECT_EQ(m.false_positives, 2);
+  EXPECT_DOUBLE_EQ(m.precision, 0.5);
+  EXPECT_DOUBLE_EQ(m.recall, 2.0 / 3.0);
+  // A low threshold takes the 0.3 detection in too.
+  const DetectionMetrics low = evaluateDetections({a, b}, 0.1);
+  EXPECT_DOUBLE_EQ(low.recall, 1.0);
+  EXPECT_DOUBLE_EQ(low.precision, 3.0 / 5.0);
+}
+
+TEST(DetectionMetrics, IouBelowHalfIsAMissAndClassesAreSeparate) {
+  ImageDetections a;
+  a.truth = {cv::Rect2d(0, 0, 20, 20), cv::Rect2d(100, 100, 20, 20)};
+  a.truth_class = {0, 1};
+  a.detections = {det(10, 0, 0.9f, 0),      // IoU 1/3 with T(class 0): FP
+                  det(100, 100, 0.8f, 0)};  // right box, wrong class: FP
+  const DetectionMetrics m = evaluateDetections({a}, 0.5);
+  EXPECT_EQ(m.true_positives, 0);
+  EXPECT_DOUBLE_EQ(m.precision, 0.0);
+  EXPECT_DOUBLE_EQ(m.recall, 0.0);
+  EXPECT_DOUBLE_EQ(m.map50, 0.0);
+  ASSERT_EQ(m.ap50.size(), 2u);  // both classes with truth count
+}
+
+TEST(DetectionMetrics, PerfectAndEmpty) {
+  ImageDetections a;
+  a.truth = {cv::Rect2d(0, 0, 20, 20)};
+  a.detections = {det(0, 0, 0.99f)};
+  const DetectionMetrics m = evaluateDetections({a}, 0.5);
+  EXPECT_DOUBLE_EQ(m.precision, 1.0);
+  EXPECT_DOUBLE_EQ(m.recall, 1.0);
+  EXPECT_DOUBLE_EQ(m.map50, 1.0);
+  const DetectionMetrics none = evaluateDetections({}, 0.5);
+  EXPECT_EQ(none.images, 0);
+  EXPECT_DOUBLE_EQ(none.map50, 0.0);
+  EXPECT_DOUBLE_EQ(averagePrecision({}, {}), 0.0);
+}

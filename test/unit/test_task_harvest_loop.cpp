@@ -1,0 +1,165 @@
+// Closed loop: the harvest machine against the kinematic fake world picks dense rows of bolls
+// (~18 bolls/m) and the simulated time per boll is measured.
+//
+// Rows are laid out like the simulator's field (config/scenarios/paper_picking.yaml): plants
+// 0.25 m apart with 4-5 bolls each (~18 bolls/m), bolls 0.05 m (std) along the row around their
+// plant, at 0.3-1.2 m height, 0.30 +- 0.08 m deep; a fixed-seed generator, no randomness.
+// Time per boll = (last pick - first pick) / (n - 1) from the fake's own pick times: the cycle
+// of a long dense row, without the approach to its first boll (reported separately).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "test_task_fakes.h"
+
+using namespace task_fakes;
+
+namespace {
+
+/// Deterministic plant-clustered row of `n` bolls starting near s = 1 m.
+std::vector<FakeBoll> plantRow(int n, uint32_t seed) {
+  uint32_t x = seed;
+  auto uniform = [&] {
+    x = x * 1664525u + 1013904223u;
+    return (x >> 8) / static_cast<double>(1u << 24);
+  };
+  auto normal = [&] {  // Irwin-Hall approximation of N(0, 1)
+    double a = 0.0;
+    for (int i = 0; i < 4; ++i) a += uniform();
+    return (a - 2.0) * 1.732;
+  };
+  std::vector<FakeBoll> row;
+  for (int plant = 0; static_cast<int>(row.size()) < n; ++plant) {
+    const int k = uniform() < 0.5 ? 4 : 5;
+    for (int j = 0; j < k && static_cast<int>(row.size()) < n; ++j) {
+      FakeBoll b;
+      b.id = 100 + static_cast<uint32_t>(row.size());
+      b.s = 1.0 + 0.25 * plant + 0.05 * normal();
+      b.v = 0.3 + 0.9 * uniform();
+      b.h = std::clamp(0.30 + 0.08 * normal(), 0.12, 0.55);
+      row.push_back(b);
+    }
+  }
+  return row;
+}
+
+/// `n` bolls evenly 1/18 m apart: the worst case for stops.
+std::vector<FakeBoll> evenRow(int n) {
+  std::vector<FakeBoll> row;
+  for (int i = 0; i < n; ++i) {
+    FakeBoll b;
+    b.id = 100 + static_cast<uint32_t>(i);
+    b.s = 1.0 + i / 18.0 + 0.012 * std::sin(1.7 * i);
+    b.h = 0.30 + 0.10 * std::sin(2.3 * i + 0.4);
+    b.v = 0.55 + 0.25 * std::sin(1.1 * i);
+    row.push_back(b);
+  }
+  return row;
+}
+
+struct RowResult {
+  bool all_picked = false;
+  double cycle = 0.0;    ///< (last pick - first pick) / (n - 1) [s]
+  double overall = 0.0;  ///< (last pick - rover's first stop for the row) / n [s]
+  uint32_t confirmed = 0, attempted = 0, failed = 0, detected = 0;
+  int creeps = 0;
+};
+
+RowResult runRow(const HarvestParams& hp, const FakeWorldParams& wp, std::vector<FakeBoll> row) {
+  const int n = static_cast<int>(row.size());
+  Loop loop(hp, wp);
+  loop.world.bolls = std::move(row);
+  loop.startHarvest();
+  loop.runUntil([&] { return loop.world.allPicked(); }, 40.0 + 5.0 * n);
+  loop.runUntil([] { return false; }, 1.0);  // the last verification
+  RowResult r;
+  r.all_picked = loop.world.allPicked();
+  double first_stop = -1.0;
+  for (const auto& rec : loop.machine.transitionLog())
+    if (first_stop < 0.0 && rec.from == "HARVEST/FOLLOW" && rec.outcome == "candidate") first_stop = rec.stamp;
+  double first = 1e9, last = 0.0;
+  for (const auto& p : loop.world.picks) {
+    first = std::min(first, p.second);
+    last = std::max(last, p.second);
+  }
+  r.cycle = n > 1 ? (last - first) / (n - 1) : 0.0;
+  r.overall = (last - first_stop) / n;
+  r.confirmed = loop.last.status.bolls_picked;
+  r.attempted = loop.last.status.bolls_attempted;
+  r.failed = loop.last.status.bolls_failed;
+  r.detected = loop.last.status.bolls_detected;
+  for (const auto& c : loop.world.nav_log) r.creeps += c.command == NavigationRequest::kCreep;
+  return r;
+}
+
+void print(const std::string& name, const RowResult& r, size_t n) {
+  std::printf("[ figure ] %s: %zu bolls, all picked %s (confirmed %u, attempted %u, failed %u, detected %u), "
+              "%d creeps, %.2f s/boll cycle, %.2f s/boll with the approach\n",
+              name.c_str(), n, r.all_picked ? "yes" : "NO", r.confirmed, r.attempted, r.failed, r.detected,
+              r.creeps, r.cycle, r.overall);
+}
+
+}  // namespace
+
+TEST(TaskHarvestLoop, DenseRowsOfTenArePickedAtTwoSecondsPerBollOrLess) {
+  double sum = 0.0;
+  for (uint32_t seed = 1; seed <= 3; ++seed) {
+    const auto row = plantRow(10, seed);
+    const RowResult r = runRow(HarvestParams(), FakeWorldParams(), row);
+    print("plant row seed " + std::to_string(seed), r, row.size());
+    EXPECT_TRUE(r.all_picked) << seed;
+    EXPECT_EQ(r.failed, 0u);
+    EXPECT_EQ(r.detected, 10u);
+    EXPECT_LE(r.attempted, 10u);
+    EXPECT_GE(r.confirmed + 1, r.attempted) << "every attempt confirmed (a neighbour may come off by itself)";
+    EXPECT_LE(r.cycle, 2.2) << seed;
+    EXPECT_GT(r.cycle, 0.8) << "implausibly fast: check the measurement";
+    sum += r.cycle;
+  }
+  std::printf("[ figure ] mean cycle over the three rows: %.2f s/boll\n", sum / 3.0);
+  EXPECT_LE(sum / 3.0, 2.0);
+}
+
+TEST(TaskHarvestLoop, LongDenseRowsStayNearTwoSecondsPerBoll) {
+  double sum = 0.0;
+  for (uint32_t seed = 1; seed <= 4; ++seed) {
+    const auto row = plantRow(40, seed);
+    const RowResult r = runRow(HarvestParams(), FakeWorldParams(), row);
+    print("40-boll plant row seed " + std::to_string(seed), r, row.size());
+    EXPECT_TRUE(r.all_picked) << seed;
+    sum += r.cycle;
+  }
+  std::printf("[ figure ] mean cycle over the four 40-boll rows: %.2f s/boll\n", sum / 4.0);
+  EXPECT_LE(sum / 4.0, 2.1) << "regression guard";
+}
+
+TEST(TaskHarvestLoop, EvenlySpacedRowAndSlowNavigationArePickedToo) {
+  const RowResult even = runRow(HarvestParams(), FakeWorldParams(), evenRow(10));
+  print("evenly spaced 18/m", even, 10);
+  EXPECT_TRUE(even.all_picked);
+  EXPECT_LE(even.cycle, 2.6) << "regression guard";
+  FakeWorldParams slow;
+  slow.creep_settle = 0.4;  // the navigator's settle_time
+  slow.frame_latency = 0.1;
+  const RowResult s = runRow(HarvestParams(), slow, plantRow(10, 1));
+  print("plant row seed 1, creep settle 0.4 s, frame latency 0.1 s", s, 10);
+  EXPECT_TRUE(s.all_picked);
+}
+
+TEST(TaskHarvestLoop, PaperLikeSettingsArePickedButSlower) {
+  HarvestParams paper;
+  paper.retract_policy = "home";
+  paper.keep_vacuum_on = false;
+  paper.move_during_creep = false;
+  paper.verify_in_background = false;
+  paper.cluster_window = 0.0;
+  const auto row = plantRow(10, 1);
+  const RowResult fast = runRow(HarvestParams(), FakeWorldParams(), row);
+  const RowResult slow = runRow(paper, FakeWorldParams(), row);
+  print("paper-like (full retract, suction off between picks, no arm motion while creeping, "
+        "verified before moving on)", slow, row.size());
+  EXPECT_TRUE(slow.all_picked);
+  EXPECT_GT(slow.cycle, fast.cycle + 0.3);
+}
