@@ -6,7 +6,7 @@
 # Positions in manipulator_link: x along the row (+ ahead), h = horizontal axis (the nozzle is at
 # y = -h), v = vertical axis (up).
 # --- alignment and reach (Algorithm 1: "Yb = Ym", "Zm = Zb", "Xm - Xb < 37 cm")
-along_tolerance: 0.015                     # a boll within this along x of the nozzle is level with it (paper: 'Yb = Ym') [m] default 0.015, range [0.002, 0.2]
+along_tolerance: 0.025                     # a boll within this along x of the nozzle is level with it (paper: 'Yb = Ym') [m] default 0.015, range [0.002, 0.2]
 vertical_tolerance: 0.015                  # the nozzle within this of the boll's height is level with it [m] default 0.015, range [0.002, 0.2]
 horizontal_reach: 0.58                     # farthest reachable boll across the row (0.60 m travel minus margin; paper: 0.37) [m] default 0.58, range [0.05, 0.6]
 vertical_min: 0.0                          # lowest reachable nozzle height [m] default 0.0, range [0, 1.9]
@@ -19,9 +19,10 @@ max_attempts: 2                            # a boll failed this often is never c
 # --- rover: follow until a boll is near, pause, creep the residual (forward or back)
 approach_distance: 0.3                     # while following, pause once a candidate is this close ahead, then creep the rest [m] default 0.3, range [0, 5]
 max_creep: 0.5                             # while standing, creep to a candidate up to this far ahead (else follow) [m] default 0.5, range [0, 5]
-max_creep_back: 0.3                        # creep back to a candidate up to this far behind (farther: skipped) [m] default 0.3, range [0, 2]
-cluster_window: 0.01                       # candidates within this along x of the nearest share one stop (creep to their middle) [m] default 0.01, range [0, 0.2]
+max_creep_back: 0.5                        # creep back to a candidate up to this far behind (farther: skipped) [m] default 0.3, range [0, 2]
+cluster_window: 0.02                       # candidates within this along x of the nearest share one stop (creep to their middle) [m] default 0.01, range [0, 0.2]
 creep_overhead: 0.5                        # what a creep costs beyond distance / creep_speed (start, settle, fresh frame), to choose the next boll by time: arm travel, or the creep when longer [s] default 0.5, range [0, 30]
+sweep_order: true                          # when no boll is level, creep to the rearmost candidate first (a sweep along the row: none is left behind once the rover moves on); false: the nearest by time default true, one of true | false
 creep_speed: 0.15                          # CREEP speed limit; 0 = navigation default [m/s] default 0.15, range [0, 1]
 follow_speed: 0.3                          # FOLLOW / RESUME speed limit while harvesting; 0 = navigation default [m/s] default 0.3, range [0, 3]
 # --- manipulator moves and the standoff that clears the row

@@ -62,12 +62,12 @@ pid:
   throttle_idle: 0.0               # engine throttle when disabled [1], 0.0..1.0, default 0.0
 creep:
   max_speed: 0.15                  # fastest creep speed [m/s], 0.01..1.0, default 0.15
-  min_speed: 0.03                  # slowest approach speed [m/s], 0.005..0.5, default 0.03
-  position_gain: 0.5               # approach speed = position_gain x distance to go, within [min_speed, max_speed] [1/s], 0.05..10.0, default 0.5
-  tolerance: 0.01                  # final position tolerance [m], 0.001..0.2, default 0.01
+  min_speed: 0.04                  # slowest approach speed [m/s], 0.005..0.5, default 0.03
+  position_gain: 1.0               # approach speed = position_gain x distance to go, within [min_speed, max_speed] [1/s], 0.05..10.0, default 0.5
+  tolerance: 0.015                 # final position tolerance [m], 0.001..0.2, default 0.01
   stop_lag: 0.5                    # coasting after a stop command: distance = speed x stop_lag (drive time constant) [s], 0.0..5.0, default 0.5
   settle_speed: 0.003              # speed counted as standing still [m/s], 0.0005..0.1, default 0.003
-  settle_time: 0.4                 # standstill before judging the position [s], 0.0..10.0, default 0.4
+  settle_time: 0.2                 # standstill before judging the position [s], 0.0..10.0, default 0.4
   max_attempts: 5                  # approaches before giving up [1], 1..20, default 5
   timeout: 60.0                    # creep fails after this long [s], 1.0..600.0, default 60.0
   max_distance: 5.0                # largest creep distance accepted [m], 0.01..50.0, default 5.0

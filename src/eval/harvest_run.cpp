@@ -10,9 +10,6 @@
 #include <ctime>
 #include <deque>
 #include <limits>
-#include <map>
-#include <cstdio>
-#include <cstdlib>
 #include <memory>
 #include <random>
 #include <stdexcept>
@@ -151,7 +148,6 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
   std::deque<PendingFrame> pending;
   task::HarvestInputs in;
   double perception_seconds = 0.0;
-  std::map<uint32_t, double> dbg_vis;  // DEBUG
   machine.start();
 
   while (true) {
@@ -169,7 +165,6 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
 
     // Perception on every new frame, with the (optionally noisy) pose of the rover at capture.
     for (const sim::StereoFrame& f : world.drainCameraFrames()) {
-    for (const auto& l : f.left_labels) dbg_vis[l.boll_id] = std::max(dbg_vis[l.boll_id], l.visible_fraction);
       Eigen::Isometry3d map_from_base = truth.base_in_map;
       if (opt.pose_noise > 0.0)
         map_from_base.translation() += opt.pose_noise * Eigen::Vector3d(gauss(rng), gauss(rng), 0.0);
@@ -183,13 +178,6 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
               : perception.process(stamp, f.left, f.right, cam, map_from_left, manip_from_left);
       perception_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
       ++r.frames;
-      if (std::getenv("D_DEBUG2") && stamp > 5.5 && stamp < 7.0) {  // DEBUG
-        std::fprintf(stderr, "FRAME %.2f ok %d n %zu\n", stamp, fr.ok, fr.bolls.size());
-        for (const auto& b : fr.bolls)
-          std::fprintf(stderr, "  box %.0f %.0f %.0f %.0f sv %d %s tid %u pos %.3f %.3f %.3f\n", b.box.x, b.box.y,
-                       b.box.width, b.box.height, b.stereo_valid, b.stereo_reason.c_str(), b.track_id,
-                       b.position_target.x(), b.position_target.y(), b.position_target.z());
-      }
       if (!fr.ok) continue;
       PendingFrame p;
       p.stamp = stamp;
@@ -281,14 +269,6 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
       r.final_state = out.status.state;
       r.finished = out.status.state.rfind("FINISHED", 0) == 0;
       r.message = r.finished ? "finished" : (ended ? out.status.fault : "timeout after " + std::to_string(opt.timeout) + " s");
-      if (std::getenv("D_DEBUG")) {  // DEBUG
-        for (const auto& fb : bollFates(world.field(), start_states, 0, reach)) {
-          if (fb.start != sim::BollState::kOpen) continue;
-          std::fprintf(stderr, "FATE %u reach %d end %d pos %.3f %.3f %.3f maxvis %.2f att %d\n", fb.id, fb.reachable,
-                       static_cast<int>(fb.end), fb.position.x(), fb.position.y(), fb.position.z(),
-                       dbg_vis.count(fb.id) ? dbg_vis[fb.id] : -1.0, [&] { for (const auto& bb : world.field().bolls()) if (bb.id == fb.id) return bb.attempts; return -1; }());
-        }
-      }
       r.picking = pickingTable(bollFates(world.field(), start_states, 0, reach), wp.pick,
                                harvest_params.max_attempts, t - t0, max_along);
       break;

@@ -83,7 +83,14 @@ CommandResult ManipulatorLink::command(const ManipulatorCommandSi& in, double st
     return CommandResult::kRefusedValue;
   }
   if (!gate_.offer(link_, stamp)) return CommandResult::kRefusedLink;
-  cmd_ = c;
+  if (have_cmd_ && cmd_sequence_pending_ && cmd_.action != protocol::ManipulatorAction::kNone &&
+      c.action == protocol::ManipulatorAction::kNone) {
+    // A keep-alive arriving before the action ahead of it was sent (two commands in one cycle)
+    // must not swallow that action: keep it, with the keep-alive's vacuum and brush.
+    cmd_.flags = c.flags;
+  } else {
+    cmd_ = c;
+  }
   cmd_sequence_pending_ = true;  // numbered when sent, once the controller's sequence is known
   have_cmd_ = true;
   cmd_time_ = now;

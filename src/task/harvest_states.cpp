@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <memory>
 #include <string>
 
@@ -80,7 +79,9 @@ class LookState : public HState {
       }
       if (!level && (x > p.max_creep || !can_creep)) continue;  // follow to it
       const double arm = std::max(c.axisTime(r->horizontal - arm_h), c.axisTime(r->vertical - arm_v));
-      const double cost = level ? arm : std::max(arm, p.creep_overhead + std::fabs(x) / creep_speed);
+      double cost = level ? arm : std::max(arm, p.creep_overhead + std::fabs(x) / creep_speed);
+      // A sweep: every level boll first, then the rearmost, so moving on abandons none.
+      if (!level && p.sweep_order) cost = 1e3 + x;
       if (!best || cost < best_cost) {
         best = r;
         best_cost = cost;
@@ -102,22 +103,16 @@ class LookState : public HState {
       if (std::fabs(dv) <= p.vertical_tolerance) return Outcome("level", what + " level and in reach");
       return dv > 0.0 ? Outcome("above", what + " above the nozzle") : Outcome("below", what + " below the nozzle");
     }
-    // Creep to it, or to the middle of it and the candidates within cluster_window beyond it.
+    // Creep to it, or to the middle of it and the candidates within cluster_window beyond it
+    // (ahead of it in a sweep: the rearmost boll has none behind it).
+    const bool forward = x0 > 0.0 || p.sweep_order;
     double far = x0;
     for (const auto* r : cands) {
       const double x = c.memory.relativeX(*r);
-      if (x0 > 0.0 && x >= x0 && x <= x0 + p.cluster_window) far = std::max(far, x);
-      if (x0 < 0.0 && x <= x0 && x >= x0 - p.cluster_window) far = std::min(far, x);
+      if (forward && x >= x0 && x <= x0 + p.cluster_window) far = std::max(far, x);
+      if (!forward && x <= x0 && x >= x0 - p.cluster_window) far = std::min(far, x);
     }
     c.creep_distance = 0.5 * (x0 + far);
-    if (std::getenv("D_DEBUG")) {  // DEBUG
-      std::fprintf(stderr, "LOOK %.2f creep to %u x %.3f; records:\n", c.now, best->id, x0);
-      for (const auto& r : c.memory.records())
-        if (std::fabs(c.memory.relativeX(r)) < 0.6)
-          std::fprintf(stderr, "   id %u x %.3f h %.3f v %.3f seen %u age %.2f st %s cand %d reach %d\n", r.id,
-                       c.memory.relativeX(r), r.horizontal, r.vertical, r.times_seen, c.memory.lastFrameStamp() - r.last_seen,
-                       bollStatusName(r.status), c.memory.isCandidate(r), c.memory.inReach(r));
-    }
     const std::string what = bollText(*c.target, x0) + ", creep " + mm(c.creep_distance) + " m";
     return x0 > 0.0 ? Outcome("ahead", what + " ahead") : Outcome("behind", what + " behind");
   }

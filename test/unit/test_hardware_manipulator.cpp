@@ -134,6 +134,26 @@ TEST(HardwareManipulator, MoveRunsExactlyOnceDespiteTheKeepAlive) {
   EXPECT_EQ(r.bridge->status(r.now()).horizontal_position_steps, 4000);
 }
 
+// The task sends a move and, a tick later, its keep-alive (ACTION_NONE); when both arrive within
+// one bridge cycle the move must still go out, with the keep-alive's vacuum and brush.
+TEST(HardwareManipulator, AKeepAliveInTheSameCycleDoesNotSwallowAMove) {
+  ManipRig r;
+  r.home();
+  const int64_t h0 = r.arduino.horizontalPulses();
+  ASSERT_EQ(r.send(1, 1500, 0, false, false, 1.0), CommandResult::kAccepted);
+  ASSERT_EQ(r.send(0, 0, 0, true, true), CommandResult::kAccepted);  // before any update()
+  r.step(5);
+  EXPECT_EQ(r.bridge->lastSent().action, Action::kMove);
+  ASSERT_TRUE(r.waitIdle(5.0));
+  EXPECT_EQ(r.arduino.horizontalPulses() - h0, 1500);
+  EXPECT_TRUE(r.arduino.vacuum());
+  // Once sent, the next keep-alive replaces it as usual (no second move).
+  ASSERT_EQ(r.send(0, 0, 0, true, true), CommandResult::kAccepted);
+  r.stepFor(0.5);
+  EXPECT_EQ(r.bridge->lastSent().action, Action::kNone);
+  EXPECT_EQ(r.arduino.horizontalPulses() - h0, 1500);
+}
+
 TEST(HardwareManipulator, LinkLossStopsStepsAndVacuumWithin300ms) {
   ManipRig r;
   r.home();

@@ -97,6 +97,25 @@ TEST(TaskHarvest, BollBehindCreepsBack) {
   EXPECT_NEAR(l.world.s, -0.15, HarvestParams().along_tolerance);
 }
 
+TEST(TaskHarvest, SweepOrderCreepsToTheRearmostBollFirst) {
+  // One boll 0.12 m ahead, one 0.15 m behind: nearest-by-time goes ahead first (and may
+  // leave the other beyond max_creep_back); the sweep goes back first, then forward.
+  for (const bool sweep : {true, false}) {
+    HarvestParams p;
+    p.sweep_order = sweep;
+    Loop l(p);
+    homedAt(l.world, 0.6);
+    l.world.bolls = {boll(1, 0.12, 0.30, 0.60), boll(2, -0.15, 0.35, 0.65)};
+    l.startHarvest();
+    ASSERT_TRUE(l.runUntil([&] { return pickedAll(l, 2); }, 30.0)) << "sweep " << sweep;
+    const auto creep = *std::find_if(l.world.nav_log.begin(), l.world.nav_log.end(),
+                                     [](const NavigationRequest& r) { return r.command == NavigationRequest::kCreep; });
+    if (sweep) EXPECT_NEAR(creep.creep_distance, -0.15, 0.01) << "back to the rearmost first";
+    else EXPECT_NEAR(creep.creep_distance, 0.12, 0.01) << "the nearest first";
+    EXPECT_EQ(navCount(l.world, NavigationRequest::kCreep), 2);
+  }
+}
+
 TEST(TaskHarvest, BollAboveMovesTheArmUp) {
   Loop l;
   homedAt(l.world, 0.3);

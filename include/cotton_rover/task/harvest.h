@@ -47,6 +47,7 @@ struct HarvestParams {
   double cluster_window = 0.01;       ///< bolls within this along x share one stop [m]
   double creep_speed = 0.15;          ///< CREEP speed limit [m/s] (0 = navigation default)
   double creep_overhead = 0.5;        ///< a creep's cost beyond distance / creep_speed (choice of the next boll) [s]
+  bool sweep_order = true;            ///< creep to the rearmost candidate first (none is left behind)
   double follow_speed = 0.30;         ///< FOLLOW / RESUME speed limit [m/s] (0 = default)
   // Manipulator
   double manipulator_speed = 1.5;     ///< MOVE_TO speed limit [m/s]
@@ -115,6 +116,9 @@ struct HarvestParams {
     v.number("creep_overhead", creep_overhead, 0.0, 30.0, "s",
              "what a creep costs beyond distance / creep_speed (start, settle, fresh frame), to choose the "
              "next boll by time: arm travel, or the creep when longer");
+    v.flag("sweep_order", sweep_order,
+           "when no boll is level, creep to the rearmost candidate first (a sweep along the row: none is left "
+           "behind once the rover moves on); false: the nearest by time");
     v.number("creep_speed", creep_speed, 0.0, 1.0, "m/s", "CREEP speed limit; 0 = navigation default");
     v.number("follow_speed", follow_speed, 0.0, 3.0, "m/s",
              "FOLLOW / RESUME speed limit while harvesting; 0 = navigation default");
