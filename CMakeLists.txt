@@ -436,6 +436,7 @@ if(CATKIN_ENABLE_TESTING)
     COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
   catkin_add_gtest(test_eval
+    test/unit/test_eval_harvest.cpp
     test/unit/test_eval_navigation.cpp
     test/unit/test_eval_picking.cpp
   )
@@ -457,6 +458,7 @@ if(CATKIN_ENABLE_TESTING)
     COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
   catkin_add_gtest(test_task
+    test/unit/test_task_boll_memory.cpp
     test/unit/test_task_commander.cpp
     test/unit/test_task_config.cpp
     test/unit/test_task_harvest.cpp

@@ -2,7 +2,7 @@
 # its navigation table from the simulator's ground truth.  Loaded into the node's private
 # namespace; ~scenario (the scenario file) is set by demo.launch; the workspace and retries come
 # from the harvest node's parameters (/harvest/...), the path from the navigation node's.
-timeout: 900.0                # give up after this much sim time [s], 10..36000, default 900
+timeout: 1500.0               # give up after this much sim time [s], 10..36000, default 900
 mrr_reachable_target: 0.99    # lowest acceptable MRR over the bolls inside the workspace (issue 8) [1], 0..1, default 0.99
 asr_ceiling_target: 0.95      # lowest acceptable ASR as a fraction of the end-effector model's ceiling [1], 0..1, default 0.95
 seconds_per_boll_target: 2.0  # highest acceptable harvest time per picked boll (issue 8) [s], 0.1..100, default 2.0

@@ -22,7 +22,7 @@ max_creep: 0.5                             # while standing, creep to a candidat
 max_creep_back: 0.5                        # creep back to a candidate up to this far behind (farther: skipped) [m] default 0.3, range [0, 2]
 cluster_window: 0.02                       # candidates within this along x of the nearest share one stop (creep to their middle) [m] default 0.01, range [0, 0.2]
 creep_overhead: 0.5                        # what a creep costs beyond distance / creep_speed (start, settle, fresh frame), to choose the next boll by time: arm travel, or the creep when longer [s] default 0.5, range [0, 30]
-sweep_order: true                          # when no boll is level, creep to the rearmost candidate first (a sweep along the row: none is left behind once the rover moves on); false: the nearest by time default true, one of true | false
+sweep_order: true                          # when no boll is level, creep to the rearmost candidate first (a sweep along the row: none is left behind once the rover moves on); false: the nearest by time default false, one of true | false
 creep_speed: 0.15                          # CREEP speed limit; 0 = navigation default [m/s] default 0.15, range [0, 1]
 follow_speed: 0.3                          # FOLLOW / RESUME speed limit while harvesting; 0 = navigation default [m/s] default 0.3, range [0, 3]
 # --- manipulator moves and the standoff that clears the row

@@ -1,10 +1,17 @@
 <!-- The real rover on the Jetson: the robot model, the serial bridges to the two Arduino Mega
-     controllers (drive_bridge, manipulator_bridge) and the wheel odometry. -->
+     controllers (drive_bridge, manipulator_bridge), the wheel odometry and the dual EKF; with
+     harvest:=true (default) also the navigation node on /odometry/global (config/navigation.yaml:
+     the taught path file), boll_detector on the ZED topics (camera/{left,right}/...) and the
+     harvest node, which waits for `rosservice call /harvest/start`. -->
 <launch>
   <arg name="rviz" default="false" doc="start rviz (needs a display)"/>
   <arg name="drive_port" default="/dev/ttyACM0" doc="serial port of the drive controller"/>
   <arg name="manipulator_port" default="/dev/ttyACM1" doc="serial port of the manipulator controller"/>
   <arg name="baud" default="115200" doc="serial baud rate of both controllers"/>
+  <arg name="harvest" default="true" doc="run navigation, boll_detector and the harvest node"/>
+  <arg name="model" default="" doc="darknet model prefix for boll_detector; empty = the shipped one"/>
+  <arg name="dnn_backend" default="" doc="OpenCV DNN backend for boll_detector (cuda on a Jetson OpenCV with CUDA)"/>
+  <arg name="dnn_target" default="" doc="OpenCV DNN target for boll_detector (cuda, cuda_fp16)"/>
 
   <include file="$(find cotton_rover)/launch/include/common.launch">
     <arg name="rviz" value="$(arg rviz)"/>
@@ -27,4 +34,19 @@
   <include file="$(find cotton_rover)/launch/include/drive_odometry.launch"/>
   <!-- map frame from the first good RTK fix -->
   <include file="$(find cotton_rover)/launch/include/localization.launch"/>
+
+  <group if="$(arg harvest)">
+    <node pkg="cotton_rover" type="navigation" name="navigation" required="true">
+      <rosparam command="load" file="$(find cotton_rover)/config/navigation.yaml"/>
+      <param name="pose_topic" value="/odometry/global"/>
+    </node>
+    <include file="$(find cotton_rover)/launch/include/perception.launch">
+      <arg name="model" value="$(arg model)"/>
+      <arg name="backend" value="$(arg dnn_backend)"/>
+      <arg name="target" value="$(arg dnn_target)"/>
+    </include>
+    <node pkg="cotton_rover" type="harvest" name="harvest" required="true">
+      <rosparam command="load" file="$(find cotton_rover)/config/harvest.yaml"/>
+    </node>
+  </group>
 </launch>

@@ -4,12 +4,13 @@
 // field.  Writes YOLO labels of the left camera (docs/detection_training.md, labelling rule).
 //
 //   render_dataset --out DIR --count N --seed S [--scenario FILE] [--stereo]
-//       [--width W --height H] [--min-visible F] [--min-size PX] [--meta]
+//       [--width W --height H] [--min-visible F] [--min-size PX] [--max-overlap IOU]
+//       [--bolls-occlude] [--meta]
 //
 // DIR/images/<stem>.png   left image (BGR PNG)
 // DIR/labels/<stem>.txt   one line per labelled boll: "0 cx cy w h", normalised to the image
 // DIR/right/<stem>.png    right image (--stereo)
-// DIR/meta/<stem>.txt     every boll in view with state, visible fraction, boxes, depth (--meta)
+// DIR/meta/<stem>.txt     every boll in view: state, visibility, boxes, depth, labelled (--meta)
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -48,8 +49,8 @@ struct Options {
   int width = 0, height = 0;  // 0 = the scenario's camera size
   double min_visible = 0.4;   // labelling rule: visible fraction of the boll's disc
   double min_size = 6.0;      // labelling rule: visible box side [px at 1280 px image width]
-  double min_area = 0.0;      // labelling rule: visible box area [px^2 at 1280 px image width]
-  double min_pixels = 0.0;    // labelling rule: visible lint pixels [px^2 at 1280 px image width]
+  double max_overlap = 0.45;  // labelling rule: IoU with a nearer labelled box
+  bool bolls_occlude = false; // labelling rule: nearer open bolls count as hiding
   bool meta = false;
 };
 
@@ -57,7 +58,8 @@ int usage(const std::string& error) {
   if (!error.empty()) std::cerr << "render_dataset: " << error << "\n";
   std::cerr
       << "usage: render_dataset --out DIR --count N --seed S [--scenario FILE] [--stereo]\n"
-         "           [--width W --height H] [--min-visible F] [--min-size PX] [--meta]\n"
+         "           [--width W --height H] [--min-visible F] [--min-size PX]\n"
+         "           [--max-overlap IOU] [--bolls-occlude] [--meta]\n"
          "  --out         output directory (images/, labels/, right/ with --stereo)\n"
          "  --count       number of images (1..1000000)\n"
          "  --seed        dataset seed (0..2^31-1): same seed, same images\n"
@@ -66,10 +68,16 @@ int usage(const std::string& error) {
          "  --stereo      also write the right image\n"
          "  --width/--height  image size (default: the scenario's, 1280x720); the focal length\n"
          "                scales with the width so the field of view stays the ZED's\n"
-         "  --min-visible label an open boll when at least this fraction of its disc is\n"
-         "                visible (default 0.4)\n"
-         "  --min-size    ... and its visible box is at least this many px on each side at\n"
-         "                1280 px width (scaled with the width; default 6)\n"
+         "  labelling rule (docs/detection_training.md): an open boll is labelled, with the box\n"
+         "  of its visible part, when\n"
+         "  --min-visible at least this share of its disc inside the image is not hidden by\n"
+         "                leaves or closed bolls (default 0.4)\n"
+         "  --min-size    its box is at least this many px on each side at 1280 px width\n"
+         "                (scaled with the width; default 6)\n"
+         "  --max-overlap and no nearer labelled box overlaps it by more than this IoU\n"
+         "                (default 0.45, the detector's NMS threshold)\n"
+         "  --bolls-occlude  nearer open bolls count as hiding too (default: lint in front of\n"
+         "                lint does not hide the boll behind; its box runs under the front one)\n"
          "  --meta        write meta/<stem>.txt: every boll in view, labelled or not\n";
   return 2;
 }
@@ -145,12 +153,11 @@ bool parse(int argc, char** argv, Options& o, std::string& error) {
     } else if (a == "--min-size") {
       if (!value(v, 0.0, 1000.0)) return false;
       o.min_size = v;
-    } else if (a == "--min-area") {
-      if (!value(v, 0.0, 1e6)) return false;
-      o.min_area = v;
-    } else if (a == "--min-pixels") {
-      if (!value(v, 0.0, 1e6)) return false;
-      o.min_pixels = v;
+    } else if (a == "--max-overlap") {
+      if (!value(v, 0.0, 1.0)) return false;
+      o.max_overlap = v;
+    } else if (a == "--bolls-occlude") {
+      o.bolls_occlude = true;
     } else {
       error = "unknown or incomplete argument " + a;
       return false;
@@ -247,10 +254,11 @@ Eigen::Isometry3d basePose(const cs::Field& field, const ImageSetup& s) {
 }
 
 /// Pixels of a boll's disc (its full projected circle) that fall inside a W x H image.
-double discAreaInFrame(const cs::BollLabel& b, int W, int H) {
-  const double r = 0.5 * b.box.width, cx = b.box.x + r, cy = b.box.y + r;
+double discAreaInFrame(const cv::Rect2d& disc, int W, int H) {
+  const double r = 0.5 * disc.width, cx = disc.x + r, cy = disc.y + r;
   if (!(r > 0.0) || !std::isfinite(cx) || !std::isfinite(cy)) return 0.0;
-  const int y0 = std::max(0, static_cast<int>(std::floor(cy - r))), y1 = std::min(H - 1, static_cast<int>(std::ceil(cy + r)));
+  const int y0 = std::max(0, static_cast<int>(std::floor(cy - r)));
+  const int y1 = std::min(H - 1, static_cast<int>(std::ceil(cy + r)));
   double area = 0.0;
   for (int y = y0; y <= y1; ++y) {
     const double dy = y + 0.5 - cy, h2 = r * r - dy * dy;
@@ -261,29 +269,108 @@ double discAreaInFrame(const cs::BollLabel& b, int W, int H) {
   return area;
 }
 
-/// Visible share of the part of the disc inside the image: a boll cut by the image border but
-/// otherwise in plain view counts as fully visible (the detector cannot see past the border).
-double visibleInFrame(const cs::BollLabel& b, int W, int H) {
-  const double r = 0.5 * b.box.width;
-  const double in_frame = discAreaInFrame(b, W, H);
-  if (!(in_frame > 0.0)) return 0.0;
-  return std::min(1.0, b.visible_fraction * M_PI * r * r / in_frame);
+/// One boll in view and what the labelling rule makes of it.
+struct Candidate {
+  cs::BollLabel label;      ///< the renderer's (visible_* counts every occluder)
+  double visible = 0.0;     ///< share of its in-frame disc not hidden by the occluders counted
+  cv::Rect box;             ///< bounding box of those pixels: the label box
+  bool keep = false;
+};
+
+/// Discs (full circles) of two labels overlap.
+bool discsOverlap(const cs::BollLabel& a, const cs::BollLabel& b) {
+  const double ra = 0.5 * a.box.width, rb = 0.5 * b.box.width;
+  const double dx = (a.box.x + ra) - (b.box.x + rb), dy = (a.box.y + ra) - (b.box.y + rb);
+  return dx * dx + dy * dy < (ra + rb) * (ra + rb);
 }
 
-/// The labelling rule (docs/detection_training.md): an open boll whose visible pixels cover at
-/// least `min_visible` of the part of its disc inside the image and whose visible box (clipped
-/// to the image) is at least `min_px` on each side.  The box is the visible box.
-/// Visible pixels of a boll (the renderer's count: visible fraction x disc area).
-double visiblePixels(const cs::BollLabel& b) {
-  const double r = 0.5 * b.box.width;
-  return b.visible_fraction * M_PI * r * r;
+/// Leaf-only visibility: an open boll lying behind a nearer open boll is rendered again alone
+/// (with every leaf and every closed boll), so the lint of the nearer boll does not count as
+/// hiding it.  Fills `visible` (before the in-frame correction) and `box` of every candidate.
+void measureVisibility(const cs::Field& field, const cs::StereoRenderer& renderer,
+                       const Eigen::Isometry3d& optical_in_map, bool bolls_occlude,
+                       std::vector<Candidate>& cands) {
+  for (Candidate& c : cands) {
+    c.visible = c.label.visible_fraction;
+    c.box = c.label.visible_box;
+  }
+  if (bolls_occlude) return;
+  std::vector<uint32_t> redo;
+  for (const Candidate& c : cands) {
+    if (c.label.state != cs::BollState::kOpen) continue;
+    for (const Candidate& o : cands)
+      if (&o != &c && o.label.state == cs::BollState::kOpen && o.label.depth < c.label.depth &&
+          discsOverlap(o.label, c.label)) {
+        redo.push_back(c.label.boll_id);
+        break;
+      }
+  }
+  if (redo.empty()) return;
+  cv::Mat scratch;
+  for (const uint32_t id : redo) {
+    // The scene with this open boll and the closed ones only.
+    std::vector<cs::Plant> plants = field.plants();
+    std::vector<cs::Boll> bolls;
+    for (cs::Plant& p : plants) {
+      const int begin = static_cast<int>(bolls.size());
+      for (int i = p.boll_begin; i < p.boll_end; ++i) {
+        const cs::Boll& b = field.bolls()[i];
+        if (b.id == id || b.state == cs::BollState::kClosed) bolls.push_back(b);
+      }
+      p.boll_begin = begin;
+      p.boll_end = static_cast<int>(bolls.size());
+    }
+    cs::Field alone = field;
+    alone.setScene(std::move(plants), field.leaves(), std::move(bolls));
+    std::vector<cs::BollLabel> labels;
+    renderer.renderView(alone, optical_in_map, 0, scratch, &labels);
+    for (Candidate& c : cands) {
+      if (c.label.boll_id != id) continue;
+      c.visible = 0.0;
+      c.box = cv::Rect();
+      for (const cs::BollLabel& l : labels)
+        if (l.boll_id == id) {
+          c.visible = l.visible_fraction;
+          c.box = l.visible_box;
+        }
+    }
+  }
 }
 
-bool labelled(const cs::BollLabel& b, double visible_in_frame, double min_visible, double min_px,
-              double min_area, double min_pixels) {
-  return b.state == cs::BollState::kOpen && visible_in_frame >= min_visible && visiblePixels(b) >= min_pixels &&
-         b.visible_box.width >= min_px && b.visible_box.height >= min_px &&
-         static_cast<double>(b.visible_box.width) * b.visible_box.height >= min_area;
+double iou(const cv::Rect& a, const cv::Rect& b) {
+  const double inter = (a & b).area();
+  const double uni = static_cast<double>(a.area()) + b.area() - inter;
+  return uni > 0.0 ? inter / uni : 0.0;
+}
+
+/// The labelling rule (docs/detection_training.md).  An open boll is labelled when
+///  - at least `min_visible` of the part of its disc inside the image is not hidden (by leaves
+///    and closed bolls; by nearer open bolls too only with `bolls_occlude`): a boll cut by the
+///    image border but otherwise in plain view is fully visible;
+///  - that part's bounding box (the label box) is at least `min_px` on each side;
+///  - no nearer labelled boll's box overlaps its box by IoU > `max_overlap` (a detector's
+///    non-maximum suppression keeps only one of two such boxes).
+void applyRule(std::vector<Candidate>& cands, int W, int H, double min_visible, double min_px,
+               double max_overlap) {
+  std::vector<Candidate*> order;
+  for (Candidate& c : cands) {
+    const double r = 0.5 * c.label.box.width;
+    const double in_frame = discAreaInFrame(c.label.box, W, H);
+    c.visible = in_frame > 0.0 ? std::min(1.0, c.visible * M_PI * r * r / in_frame) : 0.0;
+    c.keep = c.label.state == cs::BollState::kOpen && c.visible >= min_visible && c.box.width >= min_px &&
+             c.box.height >= min_px;
+    order.push_back(&c);
+  }
+  std::sort(order.begin(), order.end(),
+            [](const Candidate* a, const Candidate* b) { return a->label.depth < b->label.depth; });
+  for (size_t i = 0; i < order.size(); ++i) {
+    if (!order[i]->keep) continue;
+    for (size_t j = 0; j < i; ++j)
+      if (order[j]->keep && iou(order[j]->box, order[i]->box) > max_overlap) {
+        order[i]->keep = false;
+        break;
+      }
+  }
 }
 
 /// Pixel noise as the renderer's (rounded Gaussian per pixel and channel, saturated), drawn with
@@ -358,33 +445,34 @@ int main(int argc, char** argv) {
     addNoise(left, s.noise, s.noise_seed);
     if (o.stereo) addNoise(right, s.noise, s.noise_seed ^ 0x5A5A5A5AULL);
     const std::string stem = stemOf(o.seed, i);
-    const double W = s.camera.width, H = s.camera.height;
-    const double min_px = o.min_size * W / 1280.0;
-    const double min_area = o.min_area * (W / 1280.0) * (W / 1280.0);
-    const double min_pixels = o.min_pixels * (W / 1280.0) * (W / 1280.0);
+    const int W = s.camera.width, H = s.camera.height;
+    std::vector<Candidate> cands(labels.size());
+    for (size_t k = 0; k < labels.size(); ++k) cands[k].label = labels[k];
+    measureVisibility(field, renderer, base * cs::opticalInBase(s.camera, false), o.bolls_occlude, cands);
+    applyRule(cands, W, H, o.min_visible, o.min_size * W / 1280.0, o.max_overlap);
     std::ofstream lab(o.out + "/labels/" + stem + ".txt");
     std::ofstream meta;
     if (o.meta) {
       meta.open(o.out + "/meta/" + stem + ".txt");
-      meta << "# id state(0 closed,1 open) labelled visible_fraction box_x box_y box_w box_h"
-              " vis_x vis_y vis_w vis_h depth visible_in_frame\n";
+      meta << "# id state(0 closed,1 open) labelled visible_fraction disc_x disc_y disc_w disc_h"
+              " vis_x vis_y vis_w vis_h depth rule_visible box_x box_y box_w box_h\n";
     }
     long n = 0;
     lab << std::fixed << std::setprecision(6);
-    for (const cs::BollLabel& b : labels) {
-      const double vin = visibleInFrame(b, s.camera.width, s.camera.height);
-      const bool keep = labelled(b, vin, o.min_visible, min_px, min_area, min_pixels);
+    for (const Candidate& c : cands) {
+      const cs::BollLabel& b = c.label;
       if (b.state == cs::BollState::kOpen) ++total_open;
       else ++total_closed;
       if (o.meta)
-        meta << b.boll_id << " " << static_cast<int>(b.state) << " " << keep << " " << b.visible_fraction << " "
+        meta << b.boll_id << " " << static_cast<int>(b.state) << " " << c.keep << " " << b.visible_fraction << " "
              << b.box.x << " " << b.box.y << " " << b.box.width << " " << b.box.height << " " << b.visible_box.x
              << " " << b.visible_box.y << " " << b.visible_box.width << " " << b.visible_box.height << " "
-             << b.depth << " " << vin << "\n";
-      if (!keep) continue;
-      const cv::Rect& v = b.visible_box;
+             << b.depth << " " << c.visible << " " << c.box.x << " " << c.box.y << " " << c.box.width << " "
+             << c.box.height << "\n";
+      if (!c.keep) continue;
+      const cv::Rect& v = c.box;
       const double cx = (v.x + 0.5 * v.width) / W, cy = (v.y + 0.5 * v.height) / H;
-      const double w = v.width / W, h = v.height / H;
+      const double w = static_cast<double>(v.width) / W, h = static_cast<double>(v.height) / H;
       if (!(std::isfinite(cx) && std::isfinite(cy) && w > 0 && h > 0)) continue;
       lab << "0 " << cx << " " << cy << " " << w << " " << h << "\n";
       ++n;
@@ -408,8 +496,8 @@ int main(int argc, char** argv) {
             << "  labelled open bolls: " << total_labels << " (" << static_cast<double>(total_labels) / o.count
             << " per image, min " << min_labels << ", max " << max_labels << ")\n"
             << "  bolls in view: " << total_open << " open, " << total_closed << " closed (not labelled); "
-            << total_open - total_labels << " open bolls below the rule (visible fraction < " << o.min_visible
-            << " or box < " << o.min_size << " px)\n"
+            << total_open - total_labels << " open bolls below the rule (visible share < " << o.min_visible
+            << ", box < " << o.min_size << " px or overlap > " << o.max_overlap << ")\n"
             << "  lighting: " << sun << " sun, " << o.count - sun << " cloud; seed " << o.seed << "\n";
   return 0;
 }

@@ -47,7 +47,7 @@ struct HarvestParams {
   double cluster_window = 0.01;       ///< bolls within this along x share one stop [m]
   double creep_speed = 0.15;          ///< CREEP speed limit [m/s] (0 = navigation default)
   double creep_overhead = 0.5;        ///< a creep's cost beyond distance / creep_speed (choice of the next boll) [s]
-  bool sweep_order = true;            ///< creep to the rearmost candidate first (none is left behind)
+  bool sweep_order = false;           ///< creep to the rearmost candidate first (none is left behind)
   double follow_speed = 0.30;         ///< FOLLOW / RESUME speed limit [m/s] (0 = default)
   // Manipulator
   double manipulator_speed = 1.5;     ///< MOVE_TO speed limit [m/s]
