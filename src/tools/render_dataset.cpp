@@ -5,7 +5,7 @@
 //
 //   render_dataset --out DIR --count N --seed S [--scenario FILE] [--stereo]
 //       [--width W --height H] [--min-visible F] [--min-size PX] [--max-overlap IOU]
-//       [--bolls-occlude] [--meta]
+//       [--see-through-bolls] [--meta]
 //
 // DIR/images/<stem>.png   left image (BGR PNG)
 // DIR/labels/<stem>.txt   one line per labelled boll: "0 cx cy w h", normalised to the image
@@ -50,7 +50,7 @@ struct Options {
   double min_visible = 0.4;   // labelling rule: visible fraction of the boll's disc
   double min_size = 6.0;      // labelling rule: visible box side [px at 1280 px image width]
   double max_overlap = 0.45;  // labelling rule: IoU with a nearer labelled box
-  bool bolls_occlude = false; // labelling rule: nearer open bolls count as hiding
+  bool see_through = false;   // labelling rule: nearer open bolls do not count as hiding
   bool meta = false;
 };
 
@@ -59,7 +59,7 @@ int usage(const std::string& error) {
   std::cerr
       << "usage: render_dataset --out DIR --count N --seed S [--scenario FILE] [--stereo]\n"
          "           [--width W --height H] [--min-visible F] [--min-size PX]\n"
-         "           [--max-overlap IOU] [--bolls-occlude] [--meta]\n"
+         "           [--max-overlap IOU] [--see-through-bolls] [--meta]\n"
          "  --out         output directory (images/, labels/, right/ with --stereo)\n"
          "  --count       number of images (1..1000000)\n"
          "  --seed        dataset seed (0..2^31-1): same seed, same images\n"
@@ -70,14 +70,14 @@ int usage(const std::string& error) {
          "                scales with the width so the field of view stays the ZED's\n"
          "  labelling rule (docs/detection_training.md): an open boll is labelled, with the box\n"
          "  of its visible part, when\n"
-         "  --min-visible at least this share of its disc inside the image is not hidden by\n"
-         "                leaves or closed bolls (default 0.4)\n"
+         "  --min-visible at least this share of its disc inside the image is visible (not\n"
+         "                hidden by leaves or nearer bolls; default 0.4)\n"
          "  --min-size    its box is at least this many px on each side at 1280 px width\n"
          "                (scaled with the width; default 6)\n"
          "  --max-overlap and no nearer labelled box overlaps it by more than this IoU\n"
          "                (default 0.45, the detector's NMS threshold)\n"
-         "  --bolls-occlude  nearer open bolls count as hiding too (default: lint in front of\n"
-         "                lint does not hide the boll behind; its box runs under the front one)\n"
+         "  --see-through-bolls  nearer open bolls do not count as hiding: a boll behind one is\n"
+         "                measured and boxed as if it were not there (its box runs under it)\n"
          "  --meta        write meta/<stem>.txt: every boll in view, labelled or not\n";
   return 2;
 }
@@ -156,8 +156,8 @@ bool parse(int argc, char** argv, Options& o, std::string& error) {
     } else if (a == "--max-overlap") {
       if (!value(v, 0.0, 1.0)) return false;
       o.max_overlap = v;
-    } else if (a == "--bolls-occlude") {
-      o.bolls_occlude = true;
+    } else if (a == "--see-through-bolls") {
+      o.see_through = true;
     } else {
       error = "unknown or incomplete argument " + a;
       return false;
@@ -284,17 +284,18 @@ bool discsOverlap(const cs::BollLabel& a, const cs::BollLabel& b) {
   return dx * dx + dy * dy < (ra + rb) * (ra + rb);
 }
 
-/// Leaf-only visibility: an open boll lying behind a nearer open boll is rendered again alone
-/// (with every leaf and every closed boll), so the lint of the nearer boll does not count as
-/// hiding it.  Fills `visible` (before the in-frame correction) and `box` of every candidate.
+/// Visibility and box of every candidate: the renderer's (every occluder counts), or with
+/// `see_through` leaf-only for an open boll lying behind a nearer open boll: it is rendered again
+/// alone (with every leaf and closed boll), so the nearer boll's lint does not hide it.  The
+/// in-frame correction comes later (applyRule).
 void measureVisibility(const cs::Field& field, const cs::StereoRenderer& renderer,
-                       const Eigen::Isometry3d& optical_in_map, bool bolls_occlude,
+                       const Eigen::Isometry3d& optical_in_map, bool see_through,
                        std::vector<Candidate>& cands) {
   for (Candidate& c : cands) {
     c.visible = c.label.visible_fraction;
     c.box = c.label.visible_box;
   }
-  if (bolls_occlude) return;
+  if (!see_through) return;
   std::vector<uint32_t> redo;
   for (const Candidate& c : cands) {
     if (c.label.state != cs::BollState::kOpen) continue;
@@ -344,9 +345,9 @@ double iou(const cv::Rect& a, const cv::Rect& b) {
 }
 
 /// The labelling rule (docs/detection_training.md).  An open boll is labelled when
-///  - at least `min_visible` of the part of its disc inside the image is not hidden (by leaves
-///    and closed bolls; by nearer open bolls too only with `bolls_occlude`): a boll cut by the
-///    image border but otherwise in plain view is fully visible;
+///  - at least `min_visible` of the part of its disc inside the image is visible (not hidden by
+///    leaves or nearer bolls): a boll cut by the image border but otherwise in plain view is
+///    fully visible;
 ///  - that part's bounding box (the label box) is at least `min_px` on each side;
 ///  - no nearer labelled boll's box overlaps its box by IoU > `max_overlap` (a detector's
 ///    non-maximum suppression keeps only one of two such boxes).
@@ -448,7 +449,7 @@ int main(int argc, char** argv) {
     const int W = s.camera.width, H = s.camera.height;
     std::vector<Candidate> cands(labels.size());
     for (size_t k = 0; k < labels.size(); ++k) cands[k].label = labels[k];
-    measureVisibility(field, renderer, base * cs::opticalInBase(s.camera, false), o.bolls_occlude, cands);
+    measureVisibility(field, renderer, base * cs::opticalInBase(s.camera, false), o.see_through, cands);
     applyRule(cands, W, H, o.min_visible, o.min_size * W / 1280.0, o.max_overlap);
     std::ofstream lab(o.out + "/labels/" + stem + ".txt");
     std::ofstream meta;

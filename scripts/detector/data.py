@@ -1,0 +1,148 @@
+"""Datasets in the YOLO layout (DIR/images/<stem>.<ext>, DIR/labels/<stem>.txt with lines
+"class cx cy w h" normalised to the image) and the letterbox of the C++ Detector
+(perception/letterbox.cpp): uniform scale = min(net_w / w, net_h / h), resized size rounded,
+whole-pixel centred padding with grey 127, INTER_AREA when shrinking, INTER_LINEAR otherwise.
+"""
+
+import math
+import os
+import sys
+
+import cv2
+import numpy as np
+
+IMAGE_EXTS = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff")
+PAD_VALUE = 127
+
+
+class Geometry:
+    """net = image * (sx, sy) + (pad_x, pad_y)."""
+
+    def __init__(self, w, h, net_w, net_h):
+        scale = min(net_w / float(w), net_h / float(h))
+        self.rw = max(1, min(net_w, int(math.floor(w * scale + 0.5))))
+        self.rh = max(1, min(net_h, int(math.floor(h * scale + 0.5))))
+        self.sx, self.sy = self.rw / float(w), self.rh / float(h)
+        self.pad_x, self.pad_y = (net_w - self.rw) // 2, (net_h - self.rh) // 2
+        self.w, self.h, self.net_w, self.net_h = w, h, net_w, net_h
+
+    def to_net(self, boxes):
+        """x0, y0, x1, y1 image px -> net px (N x 4)."""
+        b = np.asarray(boxes, dtype=np.float64).reshape(-1, 4).copy()
+        b[:, [0, 2]] = b[:, [0, 2]] * self.sx + self.pad_x
+        b[:, [1, 3]] = b[:, [1, 3]] * self.sy + self.pad_y
+        return b
+
+    def to_image(self, boxes):
+        """x0, y0, x1, y1 net px -> image px, clipped to the image (N x 4)."""
+        b = np.asarray(boxes, dtype=np.float64).reshape(-1, 4).copy()
+        b[:, [0, 2]] = (b[:, [0, 2]] - self.pad_x) / self.sx
+        b[:, [1, 3]] = (b[:, [1, 3]] - self.pad_y) / self.sy
+        b[:, [0, 2]] = b[:, [0, 2]].clip(0, self.w)
+        b[:, [1, 3]] = b[:, [1, 3]].clip(0, self.h)
+        return b
+
+
+def letterbox(bgr, net_w, net_h):
+    """(network input image, Geometry) for a frame of any size."""
+    h, w = bgr.shape[:2]
+    g = Geometry(w, h, net_w, net_h)
+    if (g.rw, g.rh) == (w, h):
+        resized = bgr
+    else:
+        shrink = g.rw < w or g.rh < h
+        resized = cv2.resize(bgr, (g.rw, g.rh), interpolation=cv2.INTER_AREA if shrink else cv2.INTER_LINEAR)
+    if (g.rw, g.rh) == (net_w, net_h):
+        return np.ascontiguousarray(resized), g
+    out = np.full((net_h, net_w) + bgr.shape[2:], PAD_VALUE, dtype=bgr.dtype)
+    out[g.pad_y:g.pad_y + g.rh, g.pad_x:g.pad_x + g.rw] = resized
+    return out, g
+
+
+def read_labels(path, num_classes, w, h, warnings=None):
+    """Labels of one image as N x 5 (class, x0, y0, x1, y1) image px; bad lines are skipped
+    (counted in `warnings` when given)."""
+    rows = []
+    if not os.path.exists(path):
+        return np.zeros((0, 5))
+    with open(path) as f:
+        for line in f:
+            parts = line.split()
+            if not parts:
+                continue
+            try:
+                c = int(float(parts[0]))
+                cx, cy, bw, bh = (float(x) for x in parts[1:5])
+                if len(parts) < 5:
+                    raise ValueError
+            except ValueError:
+                if warnings is not None:
+                    warnings["malformed"] = warnings.get("malformed", 0) + 1
+                continue
+            vals = np.array([cx, cy, bw, bh])
+            if not np.all(np.isfinite(vals)) or bw <= 0 or bh <= 0 or c < 0 or c >= num_classes:
+                if warnings is not None:
+                    warnings["rejected"] = warnings.get("rejected", 0) + 1
+                continue
+            x0, x1 = (cx - bw / 2) * w, (cx + bw / 2) * w
+            y0, y1 = (cy - bh / 2) * h, (cy + bh / 2) * h
+            rows.append([c, max(0.0, x0), max(0.0, y0), min(float(w), x1), min(float(h), y1)])
+    a = np.array(rows, dtype=np.float64).reshape(-1, 5)
+    return a[(a[:, 3] > a[:, 1]) & (a[:, 4] > a[:, 2])]
+
+
+def list_images(directory):
+    """(stem, image path, label path) of every image in DIR/images, sorted by stem."""
+    img_dir = os.path.join(directory, "images")
+    lab_dir = os.path.join(directory, "labels")
+    if not os.path.isdir(img_dir):
+        raise FileNotFoundError("%s: no images/ directory (YOLO layout: images/, labels/)" % directory)
+    out = []
+    for name in sorted(os.listdir(img_dir)):
+        stem, ext = os.path.splitext(name)
+        if ext.lower() in IMAGE_EXTS:
+            out.append((stem, os.path.join(img_dir, name), os.path.join(lab_dir, stem + ".txt")))
+    return out
+
+
+class Sample:
+    """One letterboxed image (RGB uint8, net size) with boxes in net px."""
+    __slots__ = ("stem", "image", "boxes", "classes")
+
+    def __init__(self, stem, image, boxes, classes):
+        self.stem, self.image, self.boxes, self.classes = stem, image, boxes, classes
+
+
+def load_dataset(directory, net_w, net_h, num_classes, limit=None, log=sys.stdout):
+    """Every image of a YOLO-layout directory letterboxed to the network input."""
+    items = list_images(directory)
+    if limit:
+        items = items[:limit]
+    samples, warnings, unreadable = [], {}, 0
+    for stem, ip, lp in items:
+        bgr = cv2.imread(ip, cv2.IMREAD_COLOR)
+        if bgr is None or bgr.size == 0:
+            unreadable += 1
+            continue
+        h, w = bgr.shape[:2]
+        lab = read_labels(lp, num_classes, w, h, warnings)
+        img, g = letterbox(bgr, net_w, net_h)
+        boxes = g.to_net(lab[:, 1:5]) if len(lab) else np.zeros((0, 4))
+        samples.append(Sample(stem, cv2.cvtColor(img, cv2.COLOR_BGR2RGB), boxes.astype(np.float32),
+                              lab[:, 0].astype(np.int64)))
+    if unreadable or warnings:
+        print("  %s: %d unreadable images, label lines skipped: %s" % (directory, unreadable, warnings),
+              file=log)
+    return samples
+
+
+def load_eval_set(directory, num_classes, limit=None):
+    """(stem, BGR image, N x 5 labels in image px) of a YOLO-layout directory, full size."""
+    out = []
+    for stem, ip, lp in list_images(directory)[:limit] if limit else list_images(directory):
+        bgr = cv2.imread(ip, cv2.IMREAD_COLOR)
+        if bgr is None or bgr.size == 0:
+            continue
+        h, w = bgr.shape[:2]
+        out.append((stem, bgr, read_labels(lp, num_classes, w, h)))
+    return out

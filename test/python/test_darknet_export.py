@@ -1,0 +1,138 @@
+"""Darknet export of the boll detector: a small random model written as .cfg/.weights loads in
+OpenCV DNN and gives the torch model's decoded outputs; the weights round-trip; the letterbox
+matches the C++ Detector's geometry.
+
+  /usr/bin/python3 -m unittest test/python/test_darknet_export.py
+  /usr/bin/python3 test/python/test_darknet_export.py
+"""
+
+import os
+import struct
+import sys
+import tempfile
+import unittest
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "..", "scripts"))
+
+import cv2  # noqa: E402
+import torch  # noqa: E402
+
+from detector import darknet, data, model as dmodel  # noqa: E402
+
+ANCHORS = [(6, 7), (10, 9), (12, 14), (18, 16), (24, 26), (34, 30)]
+
+
+def random_model(seed, width=0.5, classes=1, net_w=128, net_h=64):
+    torch.manual_seed(seed)
+    m = dmodel.DarknetModel(dmodel.boll_tiny_sections(ANCHORS, classes, width), net_w, net_h)
+    g = torch.Generator().manual_seed(seed + 1)
+    with torch.no_grad():
+        for _, seq in darknet.conv_layers(m):
+            conv = seq[0]
+            fan_in = conv.weight[0].numel()
+            conv.weight.normal_(0.0, 1.0 / fan_in ** 0.5, generator=g)
+            if conv.bias is not None:
+                conv.bias.normal_(0.0, 0.5, generator=g)
+            if len(seq) > 1 and isinstance(seq[1], torch.nn.BatchNorm2d):
+                bn = seq[1]
+                bn.weight.uniform_(0.5, 1.5, generator=g)
+                bn.bias.normal_(0.0, 0.2, generator=g)
+                bn.running_mean.normal_(0.0, 0.5, generator=g)
+                bn.running_var.uniform_(0.5, 2.0, generator=g)
+    return m.eval()
+
+
+class DarknetExportTest(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.prefix = os.path.join(self.tmp.name, "tiny")
+        cv2.setNumThreads(1)
+        torch.set_num_threads(1)
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def test_opencv_matches_torch(self):
+        for classes in (1, 2):
+            m = random_model(3 + classes, classes=classes)
+            darknet.export(m, self.prefix, ["c%d" % i for i in range(classes)], comment="test", yolo_thresh=0.0)
+            det = darknet.CvDetector(self.prefix)
+            self.assertEqual((det.width, det.height), (128, 64))
+            rng = np.random.default_rng(7)
+            for _ in range(3):
+                img = rng.integers(0, 256, size=(64, 128, 3), dtype=np.uint8)  # RGB network input
+                blob = img.astype(np.float32).transpose(2, 0, 1)[None] / 255.0
+                with torch.no_grad():
+                    ref = dmodel.decode_heads(m, m(torch.from_numpy(blob)))[0].numpy()
+                # OpenCV gets the BGR frame and swaps to RGB itself, as the C++ Detector does.
+                bgr = np.ascontiguousarray(img[:, :, ::-1])
+                got, _ = det.forward_image(bgr)
+                self.assertEqual(got.shape, ref.shape)
+                # 2 heads: 3 anchors x (8x4 + 16x8) cells
+                self.assertEqual(got.shape[0], 3 * (8 * 4 + 16 * 8))
+                self.assertTrue(np.all(np.isfinite(got)))
+                np.testing.assert_allclose(got, ref, atol=1e-4, rtol=0)
+                # The outputs are not trivially constant: the comparison means something.
+                self.assertGreater(float(np.std(ref[:, 4])), 1e-3)
+
+    def test_weights_round_trip_and_header(self):
+        m = random_model(11)
+        blob = darknet.weights_bytes(m, seen=12345)
+        self.assertEqual(struct.unpack("<iiiQ", blob[:20]), (0, 2, 0, 12345))
+        n_params = sum(p.numel() for p in m.parameters()) + sum(
+            b.numel() for name, b in m.named_buffers() if "running" in name)
+        self.assertEqual(len(blob), 20 + 4 * n_params)
+        m2 = random_model(12)
+        darknet.load_weights(m2, blob)
+        x = torch.rand(1, 3, 64, 128)
+        with torch.no_grad():
+            for a, b in zip(m(x), m2(x)):
+                self.assertTrue(torch.equal(a, b))
+        with self.assertRaises(ValueError):
+            darknet.load_weights(m2, blob[:-4])
+        with self.assertRaises(ValueError):
+            darknet.load_weights(m2, blob + b"\0\0\0\0")
+
+    def test_cfg_parses_back(self):
+        m = random_model(5)
+        darknet.export(m, self.prefix, ["open_boll"])
+        m2 = darknet.load_model(self.prefix)
+        self.assertEqual([s["type"] for s in m2.sections], [s["type"] for s in m.sections])
+        x = torch.rand(2, 3, 64, 128)
+        with torch.no_grad():
+            for a, b in zip(m(x), m2(x)):
+                torch.testing.assert_close(a, b)
+        with open(self.prefix + ".names") as f:
+            self.assertEqual(f.read(), "open_boll\n")
+
+    def test_letterbox_geometry(self):
+        # 16:9 frames fill a 16:9 input: no padding, uniform scale.
+        img = np.zeros((720, 1280, 3), np.uint8)
+        out, g = data.letterbox(img, 512, 288)
+        self.assertEqual(out.shape, (288, 512, 3))
+        self.assertEqual((g.pad_x, g.pad_y, g.rw, g.rh), (0, 0, 512, 288))
+        # 4:3 frames: grey bars left and right, whole-pixel offset.
+        img = np.full((480, 640, 3), 255, np.uint8)
+        out, g = data.letterbox(img, 512, 288)
+        self.assertEqual((g.rw, g.rh, g.pad_x, g.pad_y), (384, 288, 64, 0))
+        self.assertEqual(int(out[100, 10, 0]), data.PAD_VALUE)
+        self.assertEqual(int(out[100, 300, 0]), 255)
+        box = np.array([[100.0, 50.0, 200.0, 150.0]])
+        np.testing.assert_allclose(g.to_image(g.to_net(box)), box, atol=1e-9)
+
+    def test_bad_labels_skipped(self):
+        path = os.path.join(self.tmp.name, "l.txt")
+        with open(path, "w") as f:
+            f.write("0 0.5 0.5 0.1 0.1\n0 nan 0.5 0.1 0.1\n3 0.5 0.5 0.1 0.1\nbad line\n0 0.5 0.5 -1 0.1\n")
+        w = {}
+        lab = data.read_labels(path, 1, 100, 100, w)
+        self.assertEqual(lab.shape, (1, 5))
+        np.testing.assert_allclose(lab[0], [0, 45, 45, 55, 55])
+        self.assertEqual(w, {"malformed": 1, "rejected": 3})
+
+
+if __name__ == "__main__":
+    unittest.main()
