@@ -9,7 +9,10 @@ Training data: --data DIR (YOLO layout: DIR/images/*.png|jpg, DIR/labels/<stem>.
 size; repeatable) or --render N --seed S (calls the built render_dataset).  After training the
 model is exported, loaded back with cv2.dnn.readNetFromDarknet and checked against torch, then
 evaluated with OpenCV on a held-out set (--eval-data DIR, or --eval-render N --eval-seed S):
-precision / recall / AP@0.5 and ms per frame at 1280x720 on one thread, letterbox included.
+precision / recall / AP@0.5 and ms per frame at 1280x720 on one thread, letterbox included,
+with DIR/ignore/ boxes (bolls the labelling rule does not require) counted neither way.  The
+confidence threshold is the best-F1 one on a separate validation set (--val-data DIR, or
+--val-render N --val-seed S), never on the held-out set.
 Seeded: the same command gives the same model.  See docs/detection_training.md.
 """
 
@@ -32,7 +35,8 @@ sys.path.insert(0, HERE)
 
 from detector import augment, darknet, data, loss as yloss, metrics, model as dmodel  # noqa: E402
 
-RENDER_RULE_ARGS = ["--min-visible", "0.4", "--min-size", "6", "--max-overlap", "0.45"]
+# The labelling rule (docs/detection_training.md), passed explicitly so a cached set names it.
+RULE_ARGS = "--min-visible 0.4 --min-size 6 --max-overlap 0.45"
 
 
 def log(*a):
@@ -52,12 +56,13 @@ def find_render_tool(explicit):
              "pass --render-tool PATH")
 
 
-def render(tool, count, seed, work, scenario=None):
+def render(tool, count, seed, work, scenario=None, rule=RULE_ARGS):
     """Rendered set DIR (reused when an identical one exists)."""
-    args = ["--count", str(count), "--seed", str(seed)] + RENDER_RULE_ARGS
+    args = ["--count", str(count), "--seed", str(seed), "--visibility"] + rule.split()
     if scenario:
         args += ["--scenario", os.path.abspath(scenario)]
-    key = hashlib.sha1((" ".join(args)).encode()).hexdigest()[:8]
+    st = os.stat(tool)  # a rebuilt tool may label differently: it is part of the key
+    key = hashlib.sha1(("%s %d %d" % (" ".join(args), st.st_size, int(st.st_mtime))).encode()).hexdigest()[:8]
     out = os.path.join(work, "render_s%d_n%d_%s" % (seed, count, key))
     stamp = os.path.join(out, "complete")
     if os.path.exists(stamp):
@@ -81,8 +86,9 @@ def render(tool, count, seed, work, scenario=None):
 
 def kmeans_anchors(samples, k, seed):
     """k anchors (w, h) by k-means with 1 - IoU distance over every box, sorted by area."""
-    wh = np.concatenate([np.stack([s.boxes[:, 2] - s.boxes[:, 0], s.boxes[:, 3] - s.boxes[:, 1]], 1)
-                         for s in samples if len(s.boxes)], 0).astype(np.float64)
+    boxes = [s.boxes[s.targets >= 0.5] for s in samples]  # labelled boxes (soft sets: share >= rule)
+    wh = np.concatenate([np.stack([b[:, 2] - b[:, 0], b[:, 3] - b[:, 1]], 1) for b in boxes if len(b)],
+                        0).astype(np.float64)
     wh = wh[(wh > 1).all(1)]
     if len(wh) < k:
         raise SystemExit("train_detector: only %d labelled boxes, need at least %d" % (len(wh), k))
@@ -105,9 +111,9 @@ def kmeans_anchors(samples, k, seed):
 def make_batch(samples, idx, crop_w, crop_h, rng, cfg):
     imgs, targets, ignores = [], [], []
     for i in idx:
-        img, boxes, cls, ign = augment.random_crop(samples[i], crop_w, crop_h, rng, cfg)
+        img, boxes, cls, obj, ign = augment.random_crop(samples[i], crop_w, crop_h, rng, cfg)
         imgs.append(img)
-        targets.append((boxes, cls))
+        targets.append((boxes, cls, obj))
         ignores.append(ign)
     x = torch.from_numpy(np.stack(imgs).astype(np.float32).transpose(0, 3, 1, 2) / 255.0)
     return x, targets, ignores
@@ -182,12 +188,20 @@ def train(args, samples, model):
     return ema.model.eval(), time.time() - t0
 
 
+def write_conf(prefix, conf):
+    """Record the chosen confidence in the exported cfg's header comment."""
+    with open(prefix + ".cfg") as f:
+        text = f.read()
+    with open(prefix + ".cfg", "w") as f:
+        f.write(text.replace("recommended confidence ??", "recommended confidence %.2f" % conf))
+
+
 # ------------------------------------------------------------------------------------ checks
 def verify_export(model, prefix, eval_set, n=3):
     """Max |OpenCV - torch| over the decoded rows of a few frames (letterboxed as the Detector)."""
     det = darknet.CvDetector(prefix)
     worst = 0.0
-    for stem, bgr, _ in eval_set[:n]:
+    for stem, bgr, _, _ in eval_set[:n]:
         rows, _ = det.forward_image(bgr)
         img, _ = data.letterbox(bgr, model.width, model.height)
         x = torch.from_numpy(cv2.cvtColor(img, cv2.COLOR_BGR2RGB).astype(np.float32).transpose(2, 0, 1)[None] / 255.0)
@@ -207,14 +221,28 @@ def darknet_thresh(prefix):
     return 0.2
 
 
-def evaluate(prefix, eval_set, conf, nms_iou, details=False):
+CONF_GRID = [round(0.05 * k, 2) for k in range(1, 15)]  # 0.05 .. 0.70
+
+
+def choose_confidence(ev):
+    """The confidence of best F1 on a validation set (ties: the higher one), and its (P, R)."""
+    best = None
+    for th in CONF_GRID:
+        p, r = ev.at(th)[:2]
+        f1 = 2 * p * r / max(p + r, 1e-9)
+        if best is None or f1 >= best[0] - 1e-12:
+            best = (f1, th, p, r)
+    return best[1], best[2], best[3]
+
+
+def evaluate(prefix, eval_set, nms_iou, details=False):
     det = darknet.CvDetector(prefix)
     ev = metrics.Evaluator(0.5)
-    for stem, bgr, labels in eval_set:
+    for stem, bgr, labels, ignore in eval_set:
         rows, geom = det.forward_image(bgr)
         boxes, scores, cls = metrics.rows_to_detections(rows, geom, min_score=0.01)
         keep = metrics.nms(boxes, scores, cls, nms_iou)
-        ev.add(stem, boxes[keep], scores[keep], labels[:, 1:5], keep_details=details)
+        ev.add(stem, boxes[keep], scores[keep], labels[:, 1:5], ignore[:, 1:5], keep_details=details)
     return ev
 
 
@@ -222,7 +250,7 @@ def time_frames(prefix, eval_set, n=60):
     """Median ms per 1280x720 frame (letterbox + blob + forward) on one thread."""
     cv2.setNumThreads(1)
     det = darknet.CvDetector(prefix)
-    frames = [bgr for _, bgr, _ in eval_set[:10]]
+    frames = [bgr for _, bgr, _, _ in eval_set[:10]]
     for f in frames[:5]:
         det.forward_image(f)
     ts = []
@@ -249,6 +277,10 @@ def parse_args(argv):
     p.add_argument("--eval-data", default=None, help="held-out YOLO-layout set (default: rendered)")
     p.add_argument("--eval-render", type=int, default=200, help="held-out rendered images (default 200)")
     p.add_argument("--eval-seed", type=int, default=777, help="held-out render seed (default 777)")
+    p.add_argument("--val-data", default=None, help="validation YOLO-layout set that chooses the confidence "
+                   "threshold (default: rendered when training renders)")
+    p.add_argument("--val-render", type=int, default=100, help="validation rendered images (default 100)")
+    p.add_argument("--val-seed", type=int, default=2, help="validation render seed (default 2)")
     p.add_argument("--out", default=os.path.join(REPO, "config", "models", "boll_tiny"),
                    help="output prefix: PREFIX.cfg, .weights, .names (default config/models/boll_tiny)")
     p.add_argument("--names", default="open_boll", help="comma-separated class names (default open_boll)")
@@ -257,16 +289,18 @@ def parse_args(argv):
     p.add_argument("--net-width", type=int, default=512, help="network input width, multiple of 32 (512)")
     p.add_argument("--net-height", type=int, default=288, help="network input height, multiple of 32 (288)")
     p.add_argument("--width-mult", type=float, default=1.0, help="channel multiplier (1.0)")
-    p.add_argument("--epochs", type=int, default=30)
+    p.add_argument("--epochs", type=int, default=35)
     p.add_argument("--batch", type=int, default=16)
     p.add_argument("--crop", type=int, default=256, help="square training crop [net px], multiple of 16")
     p.add_argument("--crops-per-image", type=int, default=2, help="crops per image per epoch")
     p.add_argument("--zoom", type=float, nargs=2, default=[0.75, 1.35], help="crop zoom range (0.75 1.35)")
-    p.add_argument("--rule", default=None, help="render_dataset labelling-rule arguments (experiments)")
+    p.add_argument("--rule", default=RULE_ARGS, help="render_dataset labelling-rule arguments (default \"%s\")"
+                   % RULE_ARGS)
     p.add_argument("--lr", type=float, default=3e-3)
     p.add_argument("--weight-decay", type=float, default=5e-4)
     p.add_argument("--ema", type=float, default=0.999)
-    p.add_argument("--conf", type=float, default=0.5, help="confidence threshold to report (default 0.5)")
+    p.add_argument("--conf", type=float, default=None, help="confidence threshold (default: best F1 on the "
+                   "validation set, else 0.5)")
     p.add_argument("--nms", type=float, default=0.45, help="NMS IoU (default 0.45, as the Detector)")
     p.add_argument("--threads", type=int, default=2, help="torch / OpenCV threads (default 2)")
     p.add_argument("--limit", type=int, default=None, help="use at most this many training images")
@@ -283,8 +317,6 @@ def parse_args(argv):
 
 def main(argv=None):
     args = parse_args(argv if argv is not None else sys.argv[1:])
-    if args.rule:
-        RENDER_RULE_ARGS[:] = args.rule.split()
     torch.set_num_threads(args.threads)
     torch.set_flush_denormal(True)  # tiny weights late in training are slow as denormals
     cv2.setNumThreads(args.threads)
@@ -302,11 +334,14 @@ def main(argv=None):
     tool = None
     if args.render:
         tool = find_render_tool(args.render_tool)
-        dirs.append(render(tool, args.render, args.seed, args.work, args.scenario))
+        dirs.append(render(tool, args.render, args.seed, args.work, args.scenario, args.rule))
     samples = []
     for d in dirs:
         s = data.load_dataset(d, net_w, net_h, len(names), args.limit)
-        log("  %s: %d images, %d boxes" % (d, len(s), sum(len(x.boxes) for x in s)))
+        n_soft = sum(int((x.targets < 1).sum()) for x in s)
+        log("  %s: %d images, %d boxes%s" % (d, len(s), sum(int((x.targets >= 0.5).sum()) for x in s),
+                                            ", soft objectness targets from visibility/ (%d graded)" % n_soft
+                                            if n_soft else ""))
         samples += s
     if not samples:
         sys.exit("train_detector: no training images")
@@ -314,7 +349,7 @@ def main(argv=None):
         eval_dir = args.eval_data
     else:
         tool = tool or find_render_tool(args.render_tool)
-        eval_dir = render(tool, args.eval_render, args.eval_seed, args.work, args.scenario)
+        eval_dir = render(tool, args.eval_render, args.eval_seed, args.work, args.scenario, args.rule)
     eval_set = data.load_eval_set(eval_dir, len(names))
     log("  held-out %s: %d images, %d boxes" % (eval_dir, len(eval_set), sum(len(l) for _, _, l in eval_set)))
 
@@ -338,7 +373,8 @@ def main(argv=None):
     comment = ("cotton_rover boll detector (scripts/train_detector.py, docs/detection_training.md)\n"
                "input: BGR frame letterboxed to width x height (uniform scale, centred grey-127 padding,\n"
                "INTER_AREA when shrinking), blobFromImage(1/255, swapRB=true): RGB 0..1\n"
-               "classes: %s; recommended confidence %.2f, NMS IoU %.2f" % (",".join(names), args.conf, args.nms))
+               "classes: %s; recommended confidence %s, NMS IoU %.2f" % (
+                   ",".join(names), "??" if args.conf is None else "%.2f" % args.conf, args.nms))
     darknet.export(model, args.out, names, comment=comment, seen=len(samples) * args.crops_per_image * args.epochs)
     diff = verify_export(model, args.out, eval_set)
     size_kb = os.path.getsize(args.out + ".weights") / 1024.0
@@ -346,16 +382,29 @@ def main(argv=None):
     if diff > 1e-3:
         sys.exit("train_detector: OpenCV output differs from torch by %.2e" % diff)
 
-    log("== held-out evaluation (OpenCV DNN, IoU 0.5, NMS %.2f)" % args.nms)
-    ev = evaluate(args.out, eval_set, args.conf, args.nms)
+    if args.conf is None:
+        val_dir = args.val_data
+        if val_dir is None and args.render:
+            val_dir = render(tool, args.val_render, args.val_seed, args.work, args.scenario, args.rule)
+        if val_dir is not None:
+            val = evaluate(args.out, data.load_eval_set(val_dir, len(names)), args.nms)
+            args.conf, vp, vr = choose_confidence(val)
+            log("== confidence threshold %.2f: best F1 on the validation set %s (precision %.4f recall %.4f)"
+                % (args.conf, val_dir, vp, vr))
+        else:
+            args.conf = 0.5
+            log("== confidence threshold 0.50 (no validation set: --val-data DIR chooses one)")
+        write_conf(args.out, args.conf)
+
+    n_ign = sum(len(i) for _, _, _, i in eval_set)
+    log("== held-out evaluation (OpenCV DNN, IoU 0.5, NMS %.2f; %d difficult boxes counted neither way)"
+        % (args.nms, n_ign))
+    ev = evaluate(args.out, eval_set, args.nms)
     log("  AP@0.5 %.4f over %d labelled bolls" % (ev.ap(), ev.n_gt))
-    best = None
-    for th in (0.3, 0.4, 0.5, 0.6, 0.7):
+    for th in sorted(set(CONF_GRID[1::2] + [args.conf])):
         p, r, tp, fp, fn = ev.at(th)
-        f1 = 2 * p * r / max(p + r, 1e-9)
-        best = max(best or (f1, th), (f1, th))
-        log("  conf %.2f: precision %.4f recall %.4f (tp %d fp %d fn %d)%s" % (
-            th, p, r, tp, fp, fn, "   <- recommended" if abs(th - args.conf) < 1e-9 else ""))
+        log("  conf %.2f: precision %.4f recall %.4f (tp %d fp %d fn %d, %d on difficult boxes)%s" % (
+            th, p, r, tp, fp, fn, ev.ignored(th), "   <- chosen" if abs(th - args.conf) < 1e-9 else ""))
     p, r, tp, fp, fn = ev.at(args.conf)
     ms, fw, fh = time_frames(args.out, eval_set)
     log("  %.1f ms per %dx%d frame on one thread (letterbox + forward)" % (ms, fw, fh))

@@ -160,7 +160,7 @@ def photometric(img, rng, cfg):
 
 
 def random_crop(sample, out_w, out_h, rng, cfg, augment=True):
-    """(crop RGB uint8, boxes N x 4, classes N, ignore boxes M x 4) of one Sample."""
+    """(crop RGB uint8, boxes N x 4, classes N, targets N, ignore boxes M x 4) of one Sample."""
     h, w = sample.image.shape[:2]
     m = _affine(rng, cfg, w, h, out_w, out_h, augment)
     img = cv2.warpAffine(sample.image, m, (out_w, out_h), flags=cv2.INTER_LINEAR,
@@ -169,6 +169,9 @@ def random_crop(sample, out_w, out_h, rng, cfg, augment=True):
     side = np.minimum(boxes[:, 2] - boxes[:, 0], boxes[:, 3] - boxes[:, 1]) if len(boxes) else np.zeros(0)
     keep = (side >= MIN_SIDE) & (frac > 0)
     ign = (side >= IGNORE_SIDE) & ~keep & (frac > 0)
+    ignore, ifrac = warp_boxes(m, sample.ignore, out_w, out_h)
+    ignore = np.concatenate([boxes[ign], ignore[ifrac > 0]], 0)
     if augment:
         img = photometric(img, rng, cfg)
-    return img, boxes[keep].astype(np.float32), sample.classes[keep], boxes[ign].astype(np.float32)
+    return (img, boxes[keep].astype(np.float32), sample.classes[keep], sample.targets[keep].astype(np.float32),
+            ignore.astype(np.float32))

@@ -1,5 +1,7 @@
 """Datasets in the YOLO layout (DIR/images/<stem>.<ext>, DIR/labels/<stem>.txt with lines
-"class cx cy w h" normalised to the image) and the letterbox of the C++ Detector
+"class cx cy w h" normalised to the image; rendered sets may add DIR/visibility/<stem>.txt,
+"class cx cy w h share labelled" for every open boll, see soft_target()) and the letterbox of the
+C++ Detector
 (perception/letterbox.cpp): uniform scale = min(net_w / w, net_h / h), resized size rounded,
 whole-pixel centred padding with grey 127, INTER_AREA when shrinking, INTER_LINEAR otherwise.
 """
@@ -105,16 +107,53 @@ def list_images(directory):
     return out
 
 
+# Soft objectness targets from the visible share (rendered sets): 0 at SOFT_LO, 0.5 at the
+# labelling rule's 0.4, 1 from SOFT_HI.  A detector cannot tell 38 % from 42 % of a 15 px disc:
+# graded targets teach it the share as a quantity instead of a coin toss near the threshold, and
+# a score of 0.5 then means "at the rule's threshold".
+SOFT_LO, SOFT_HI = 0.2, 0.6
+
+
+def soft_target(share):
+    return np.clip((np.asarray(share, np.float64) - SOFT_LO) / (SOFT_HI - SOFT_LO), 0.0, 1.0)
+
+
 class Sample:
-    """One letterboxed image (RGB uint8, net size) with boxes in net px."""
-    __slots__ = ("stem", "image", "boxes", "classes")
+    """One letterboxed image (RGB uint8, net size) with boxes in net px, their classes and
+    objectness targets (1 for plain labels), and boxes the loss ignores."""
+    __slots__ = ("stem", "image", "boxes", "classes", "targets", "ignore")
 
-    def __init__(self, stem, image, boxes, classes):
+    def __init__(self, stem, image, boxes, classes, targets=None, ignore=None):
         self.stem, self.image, self.boxes, self.classes = stem, image, boxes, classes
+        self.targets = np.ones(len(boxes), np.float32) if targets is None else targets
+        self.ignore = np.zeros((0, 4), np.float32) if ignore is None else ignore
 
 
-def load_dataset(directory, net_w, net_h, num_classes, limit=None, log=sys.stdout):
-    """Every image of a YOLO-layout directory letterboxed to the network input."""
+def read_visibility(path, w, h):
+    """(boxes N x 4 image px, share N, labelled N) of a visibility file, or None."""
+    if not os.path.exists(path):
+        return None
+    rows = []
+    with open(path) as f:
+        for line in f:
+            p = line.split()
+            if len(p) < 7:
+                continue
+            try:
+                v = [float(x) for x in p[1:7]]
+            except ValueError:
+                continue
+            if all(np.isfinite(v)) and v[2] > 0 and v[3] > 0:
+                rows.append(v)
+    a = np.array(rows, np.float64).reshape(-1, 6)
+    boxes = np.stack([(a[:, 0] - a[:, 2] / 2) * w, (a[:, 1] - a[:, 3] / 2) * h,
+                      (a[:, 0] + a[:, 2] / 2) * w, (a[:, 1] + a[:, 3] / 2) * h], 1)
+    return boxes, a[:, 4], a[:, 5] > 0.5
+
+
+def load_dataset(directory, net_w, net_h, num_classes, limit=None, log=sys.stdout, soft=True):
+    """Every image of a YOLO-layout directory letterboxed to the network input; with `soft` and a
+    visibility/ file (rendered sets, one class) the soft objectness targets."""
     items = list_images(directory)
     if limit:
         items = items[:limit]
@@ -127,9 +166,21 @@ def load_dataset(directory, net_w, net_h, num_classes, limit=None, log=sys.stdou
         h, w = bgr.shape[:2]
         lab = read_labels(lp, num_classes, w, h, warnings)
         img, g = letterbox(bgr, net_w, net_h)
+        rgb = cv2.cvtColor(img, cv2.COLOR_BGR2RGB)
+        vis = read_visibility(os.path.join(directory, "visibility", stem + ".txt"), w, h) if soft else None
+        if vis is not None and num_classes == 1:
+            vb, share, labelled = vis
+            t = soft_target(share)
+            # Labelled: graded target (>= 0.5).  Below the rule's share: graded (< 0.5) where a
+            # part shows, plain negative where hardly anything does.  At or above the share but
+            # not labelled (too small, or overlapping a nearer label): ignored.
+            pos = labelled | (~labelled & (share < 0.4) & (t > 0))
+            ign = ~labelled & (share >= 0.4)
+            samples.append(Sample(stem, rgb, g.to_net(vb[pos]).astype(np.float32), np.zeros(int(pos.sum()), np.int64),
+                                  t[pos].astype(np.float32), g.to_net(vb[ign]).astype(np.float32)))
+            continue
         boxes = g.to_net(lab[:, 1:5]) if len(lab) else np.zeros((0, 4))
-        samples.append(Sample(stem, cv2.cvtColor(img, cv2.COLOR_BGR2RGB), boxes.astype(np.float32),
-                              lab[:, 0].astype(np.int64)))
+        samples.append(Sample(stem, rgb, boxes.astype(np.float32), lab[:, 0].astype(np.int64)))
     if unreadable or warnings:
         print("  %s: %d unreadable images, label lines skipped: %s" % (directory, unreadable, warnings),
               file=log)
@@ -137,12 +188,14 @@ def load_dataset(directory, net_w, net_h, num_classes, limit=None, log=sys.stdou
 
 
 def load_eval_set(directory, num_classes, limit=None):
-    """(stem, BGR image, N x 5 labels in image px) of a YOLO-layout directory, full size."""
+    """(stem, BGR image, N x 5 labels in image px, M x 5 difficult boxes) of a YOLO-layout
+    directory, full size; the difficult boxes come from DIR/ignore/<stem>.txt when present."""
     out = []
     for stem, ip, lp in list_images(directory)[:limit] if limit else list_images(directory):
         bgr = cv2.imread(ip, cv2.IMREAD_COLOR)
         if bgr is None or bgr.size == 0:
             continue
         h, w = bgr.shape[:2]
-        out.append((stem, bgr, read_labels(lp, num_classes, w, h)))
+        ignore = read_labels(os.path.join(directory, "ignore", stem + ".txt"), num_classes, w, h)
+        out.append((stem, bgr, read_labels(lp, num_classes, w, h), ignore))
     return out

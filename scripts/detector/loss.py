@@ -2,8 +2,10 @@
 it best (plus any other anchor fitting nearly as well), in the cell holding its centre; x, y by
 binary cross-entropy on the sigmoid offsets, w, h by squared error in log space (weighted
 2 - relative area), plus a GIoU term on the decoded box (the evaluation counts IoU >= 0.5);
-objectness by binary cross-entropy (predictions overlapping a label or an ignore box by
-IoU > ignore_iou are not pushed towards 0), classes by binary cross-entropy.
+objectness by binary cross-entropy towards the box's target (1 for plain labels, graded for
+rendered sets: detector/data.soft_target), the box terms weighted by it; predictions overlapping
+a label or an ignore box by IoU > ignore_iou are not pushed towards 0; classes by binary
+cross-entropy.
 """
 
 import numpy as np
@@ -52,15 +54,15 @@ class YoloLoss:
         self.w = dict(xy=w_xy, wh=w_wh, giou=w_giou, obj=w_obj, noobj=w_noobj, cls=w_cls)
 
     def __call__(self, raw_heads, targets, ignores, in_w, in_h):
-        """raw_heads: model outputs; targets: per image (boxes N x 4 net px, classes N);
-        ignores: per image M x 4.  Returns (loss, dict of parts) averaged over the batch."""
+        """raw_heads: model outputs; targets: per image (boxes N x 4 net px, classes N, objectness
+        targets N); ignores: per image M x 4.  Returns (loss, dict of parts) averaged over the
+        batch."""
         b = raw_heads[0].shape[0]
         nc = self.classes
         parts = {k: raw_heads[0].new_zeros(()) for k in ("xy", "wh", "giou", "obj", "noobj", "cls")}
-        n_pos = 0
         # Anchor assignment over every head.
         assign = []  # per image: list of (head k, anchor local a, gx, gy, box, cls)
-        for boxes, cls in targets:
+        for boxes, cls, _ in targets:
             rows = []
             if len(boxes):
                 wh = np.stack([boxes[:, 2] - boxes[:, 0], boxes[:, 3] - boxes[:, 1]], 1).astype(np.float64)
@@ -89,8 +91,8 @@ class YoloLoss:
                 ph = torch.exp(p[..., 3].clamp(max=8)) * anc[:, 1].view(1, na, 1, 1)
                 pbox = torch.stack([pcx - pw / 2, pcy - ph / 2, pcx + pw / 2, pcy + ph / 2], -1)
             noobj = torch.ones(b, na, gh, gw, dtype=torch.bool)
-            idx_b, idx_a, idx_y, idx_x, t_xy, t_wh, t_scale, t_cls, t_box = [], [], [], [], [], [], [], [], []
-            for bi, ((boxes, cls), ign) in enumerate(zip(targets, ignores)):
+            idx_b, idx_a, idx_y, idx_x, t_xy, t_wh, t_scale, t_cls, t_box, t_obj = [], [], [], [], [], [], [], [], [], []
+            for bi, ((boxes, cls, obj), ign) in enumerate(zip(targets, ignores)):
                 every = [x for x in (boxes, ign) if len(x)]
                 if every:
                     ref = torch.from_numpy(np.concatenate(every, 0).astype(np.float32)).to(raw.dtype)
@@ -109,7 +111,8 @@ class YoloLoss:
                     idx_x.append(ix)
                     t_xy.append([cx / stride_x - ix, cy / stride_y - iy])
                     t_wh.append([np.log(w / self.anchors[mask[a], 0]), np.log(h / self.anchors[mask[a], 1])])
-                    t_scale.append(2.0 - (w * h) / (in_w * in_h))
+                    t_scale.append((2.0 - (w * h) / (in_w * in_h)) * float(obj[i]))
+                    t_obj.append(float(obj[i]))
                     t_cls.append(int(cls[i]))
                     t_box.append([x0, y0, x1, y1])
             if idx_b:
@@ -129,11 +132,11 @@ class YoloLoss:
                 ph_ = torch.exp(pp[:, 3].clamp(max=8)) * a_h
                 pb = torch.stack([pcx_ - pw_ / 2, pcy_ - ph_ / 2, pcx_ + pw_ / 2, pcy_ + ph_ / 2], 1)
                 parts["giou"] = parts["giou"] + ((1.0 - giou(pb, torch.tensor(t_box, dtype=raw.dtype))) * sc[:, 0]).sum()
+                tob = torch.tensor(t_obj, dtype=raw.dtype)
                 onehot = F.one_hot(torch.tensor(t_cls), nc).to(raw.dtype)
-                parts["cls"] = parts["cls"] + F.binary_cross_entropy_with_logits(pp[:, 5:], onehot, reduction="sum")
-                parts["obj"] = parts["obj"] + F.binary_cross_entropy_with_logits(pp[:, 4], torch.ones(len(idx_b)),
-                                                                                 reduction="sum")
-                n_pos += len(idx_b)
+                parts["cls"] = parts["cls"] + (F.binary_cross_entropy_with_logits(pp[:, 5:], onehot, reduction="none")
+                                               * tob[:, None]).sum()
+                parts["obj"] = parts["obj"] + F.binary_cross_entropy_with_logits(pp[:, 4], tob, reduction="sum")
             neg = p[..., 4][noobj]
             parts["noobj"] = parts["noobj"] + F.binary_cross_entropy_with_logits(neg, torch.zeros_like(neg),
                                                                                  reduction="sum")

@@ -1,7 +1,9 @@
 """Detections from OpenCV's [yolo] rows, class-aware NMS, and precision / recall / AP at an IoU
 threshold, counted as scripts' evaluate_detection does: every label is a boll to find, a
 detection matching no label (IoU >= 0.5, each label matched once, best score first) is a false
-positive."""
+positive, unless it overlaps a "difficult" box (IoU >= 0.5: render_dataset's ignore/, the real
+bolls the labelling rule does not require; VOC's difficult flag, COCO's ignore regions), when it
+is counted neither way."""
 
 import numpy as np
 
@@ -89,10 +91,17 @@ class Evaluator:
     def __init__(self, iou_threshold=0.5):
         self.iou = iou_threshold
         self.scores, self.tp, self.n_gt = [], [], 0
+        self.ignored_scores = []  # detections left out on difficult boxes
         self.per_image = []  # (stem, detections, labels, tp, gt_match)
 
-    def add(self, stem, det_boxes, det_scores, gt_boxes, keep_details=False):
+    def add(self, stem, det_boxes, det_scores, gt_boxes, ignore_boxes=None, keep_details=False):
         tp, gm = match(det_boxes, det_scores, gt_boxes, self.iou)
+        if ignore_boxes is not None and len(ignore_boxes) and len(det_boxes):
+            on_difficult = ~tp & (iou_matrix(det_boxes, ignore_boxes).max(1) >= self.iou)
+            keep = ~on_difficult
+            self.ignored_scores.append(np.asarray(det_scores)[on_difficult])
+            det_boxes, det_scores, tp = det_boxes[keep], det_scores[keep], tp[keep]
+            gm = np.where(gm >= 0, np.cumsum(keep)[np.maximum(gm, 0)] - 1, -1)
         self.scores.append(det_scores)
         self.tp.append(tp)
         self.n_gt += len(gt_boxes)
@@ -111,6 +120,11 @@ class Evaluator:
         p = tp / max(tp + fp, 1)
         r = tp / max(self.n_gt, 1)
         return p, r, tp, fp, fn
+
+    def ignored(self, threshold):
+        """Detections scoring >= threshold that were left out on difficult boxes."""
+        s = np.concatenate(self.ignored_scores) if self.ignored_scores else np.zeros(0)
+        return int((s >= threshold).sum())
 
     def ap(self):
         s = np.concatenate(self.scores) if self.scores else np.zeros(0)

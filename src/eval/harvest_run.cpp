@@ -72,6 +72,15 @@ std::vector<perception::Detection> truthDetections(const sim::StereoFrame& frame
   return out;
 }
 
+ReachEnvelope reachEnvelopeFor(const sim::WorldParams& world, const task::HarvestParams& harvest) {
+  ReachEnvelope reach;
+  reach.base_y = world.manipulator.base_position[1];
+  reach.base_z = world.manipulator.base_position[2];
+  reach.horizontal_reach = harvest.horizontal_reach;
+  reach.vertical_travel = std::min(harvest.vertical_max, world.manipulator.vertical.travel);
+  return reach;
+}
+
 control::Path harvestPathForScenario(const sim::WorldParams& world, const control::NavigationConfig& nav,
                                      double lead_in) {
   control::FieldDescription f = fieldFromScenario(world, nav);

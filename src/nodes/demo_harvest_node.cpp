@@ -18,6 +18,7 @@
 #include "cotton_rover/common/yaml_param_reader.h"
 #include "cotton_rover/control/navigator.h"
 #include "cotton_rover/demo/harvest_demo.h"
+#include "cotton_rover/eval/harvest_run.h"
 #include "cotton_rover/task/harvest_config.h"
 #include "navigation_conversions.h"
 #include "ros_params.h"
@@ -59,11 +60,7 @@ int main(int argc, char** argv) {
   }
   cotton_rover::task::HarvestNodeConfig harvest;
   if (!cotton_rover::nodes::loadParamsOrComplain(ros::NodeHandle("harvest"), harvest)) return 1;
-  cotton_rover::eval::ReachEnvelope reach;
-  reach.base_y = world.manipulator.base_position[1];
-  reach.base_z = world.manipulator.base_position[2];
-  reach.horizontal_reach = harvest.harvest.horizontal_reach;
-  reach.vertical_travel = std::min(harvest.harvest.vertical_max, world.manipulator.vertical.travel);
+  const cotton_rover::eval::ReachEnvelope reach = cotton_rover::eval::reachEnvelopeFor(world, harvest.harvest);
   cotton_rover::demo::HarvestDemo demo(world, path, params, reach, harvest.harvest.max_attempts);
 
   HarvestState::ConstPtr state;

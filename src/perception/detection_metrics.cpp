@@ -13,14 +13,26 @@ int truthClass(const ImageDetections& im, size_t k) {
   return im.truth_class.size() == im.truth.size() ? im.truth_class[k] : 0;
 }
 
+int ignoreClass(const ImageDetections& im, size_t k) {
+  return im.ignore_class.size() == im.ignore.size() ? im.ignore_class[k] : 0;
+}
+
+/// The detection overlaps a difficult box of its class by IoU >= `iou_threshold`.
+bool onDifficult(const ImageDetections& im, const Detection& d, double iou_threshold) {
+  for (size_t k = 0; k < im.ignore.size(); ++k)
+    if (ignoreClass(im, k) == d.class_id && iou(d.box, im.ignore[k]) >= iou_threshold) return true;
+  return false;
+}
+
 /// Per detection (image, index), in order of decreasing score, whether it is a true positive.
 struct Scored {
   float score;
   size_t image, index;
 };
 
+/// (score, true positive) per counted detection; `ignored` counts those left out on difficult boxes.
 std::vector<std::pair<float, bool>> matchClass(const std::vector<ImageDetections>& images, int cls,
-                                               double iou_threshold, double min_score) {
+                                               double iou_threshold, double min_score, int* ignored = nullptr) {
   std::vector<Scored> order;
   for (size_t i = 0; i < images.size(); ++i)
     for (size_t k = 0; k < images[i].detections.size(); ++k) {
@@ -49,6 +61,9 @@ std::vector<std::pair<float, bool>> matchClass(const std::vector<ImageDetections
     if (best_k >= 0 && best >= iou_threshold && !taken[s.image][best_k]) {
       taken[s.image][best_k] = true;
       tp = true;
+    } else if (onDifficult(im, im.detections[s.index], iou_threshold)) {
+      if (ignored) ++*ignored;
+      continue;
     }
     out.emplace_back(s.score, tp);
   }
@@ -87,7 +102,7 @@ DetectionMetrics evaluateDetections(const std::vector<ImageDetections>& images, 
   for (const int cls : classes) {
     const int n_truth = truths_per_class.count(cls) ? truths_per_class[cls] : 0;
     // Precision / recall at the threshold (matching only among detections above it).
-    for (const auto& [score, tp] : matchClass(images, cls, iou_threshold, threshold)) {
+    for (const auto& [score, tp] : matchClass(images, cls, iou_threshold, threshold, &m.ignored)) {
       (void)score;
       ++m.detections;
       if (tp) ++m.true_positives;

@@ -121,15 +121,17 @@ StereoFrame StereoRenderer::render(const Field& field, const Eigen::Isometry3d& 
   f.left_info = makeCameraInfo(params_, false);
   f.right_info = makeCameraInfo(params_, true);
   const uint64_t key = static_cast<uint64_t>(stamp_ns) * 2;
-  renderView(field, base_in_map * opticalInBase(params_, false), key, f.left,
-             params_.labels ? &f.left_labels : nullptr);
+  const Eigen::Isometry3d left = base_in_map * opticalInBase(params_, false);
+  const Eigen::Vector3d eye = left.translation();
+  renderView(field, left, key, f.left, params_.labels ? &f.left_labels : nullptr, &eye);
   renderView(field, base_in_map * opticalInBase(params_, true), key + 1, f.right,
-             params_.labels ? &f.right_labels : nullptr);
+             params_.labels ? &f.right_labels : nullptr, &eye);
   return f;
 }
 
 void StereoRenderer::renderView(const Field& field, const Eigen::Isometry3d& optical_in_map,
-                                uint64_t noise_key, cv::Mat& image, std::vector<BollLabel>* labels) const {
+                                uint64_t noise_key, cv::Mat& image, std::vector<BollLabel>* labels,
+                                const Eigen::Vector3d* eye) const {
   const CameraParams& p = params_;
   const bool cloud = p.lighting == "cloud";
   const double gain = p.exposure * (cloud ? 0.75 : 1.0);
@@ -137,6 +139,7 @@ void StereoRenderer::renderView(const Field& field, const Eigen::Isometry3d& opt
   const Eigen::Matrix3d R = to_opt.linear();
   const Eigen::Vector3d t = to_opt.translation();
   const Eigen::Vector3d cam = optical_in_map.translation();
+  const Eigen::Vector3d eye_pos = eye ? *eye : cam;
   const double z0 = field.height(cam.x(), cam.y());
   const cv::Size size(p.width, p.height);
 
@@ -260,10 +263,12 @@ void StereoRenderer::renderView(const Field& field, const Eigen::Isometry3d& opt
       const Boll& bl = bolls[it.index];
       double z = it.depth;
       // An open boll is a lint dome: what the camera sees (and stereo matches) is its top, on
-      // average 2/3 of the radius above the centroid (area-weighted over the hemisphere seen
-      // from above).  The same 3-D point for both views, so the disparity is the surface's.
-      const Eigen::Vector3d seen = bl.state == BollState::kOpen
-                                       ? Eigen::Vector3d(bl.position + Eigen::Vector3d(0, 0, kDomeLift * bl.diameter))
+      // average 2/3 of the radius from the centroid towards the eye (area-weighted over the
+      // hemisphere facing it).  The same 3-D point for both views of a pair (`eye` = the left
+      // camera), so the disparity is the surface's.
+      const Eigen::Vector3d facing = (eye_pos - bl.position).normalized();
+      const Eigen::Vector3d seen =
+          bl.state == BollState::kOpen ? Eigen::Vector3d(bl.position + kDomeLift * bl.diameter * facing)
                                        : bl.position;
       const Eigen::Vector3d q = R * seen + t;
       if (bl.state == BollState::kOpen) z = q.z();

@@ -18,11 +18,14 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "tool_common.h"
 #include "cotton_rover/perception/detector.h"
 
 using namespace cotton_rover::perception;
 
 namespace {
+
+using cotton_rover::tools::msSince;
 
 int usage(const std::string& error) {
   if (!error.empty()) std::cerr << "benchmark_detection: " << error << "\n";
@@ -30,10 +33,6 @@ int usage(const std::string& error) {
                "           [--input WxH] [--resize letterbox|stretch] [--threads N] [--json OUT]\n"
                "  PREFIX.cfg + PREFIX.weights (+ PREFIX.names when present); threads default 1.\n";
   return 2;
-}
-
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 /// A canopy-like synthetic frame: brown noise, green blobs, white discs (bolls).

@@ -1,22 +1,24 @@
 // evaluate detection: the boll detector on labelled images, or the whole perception pipeline on
 // simulator stereo pairs against the true boll centroids.  No roscore.
 //
-//   evaluate_detection --images DIR --labels DIR [--model PREFIX] [--config YAML] [--json OUT]
-//       [--threshold T] [--threads N]
+//   evaluate_detection --images DIR --labels DIR [--ignore DIR] [--model PREFIX] [--config YAML]
+//       [--json OUT] [--threshold T] [--threads N]
 //   evaluate_detection --stereo [--scenario YAML] [--frames N] [--seed S] [--model PREFIX]
 //       [--config YAML] [--boxes detector|labels|visible] [--boll-radius R] [--json OUT]
 //       [--threads N] [--verbose] [--debug-dir DIR]
 //
 // Images mode: DIR/*.png|jpg with YOLO labels (LABELS/<stem>.txt: "class cx cy w h",
 // normalised); prints precision and recall at the threshold, mAP@0.5 (VOC all-point, IoU 0.5)
-// and the mean wall time of Detector::detect() per image.
+// and the mean wall time of Detector::detect() per image.  --ignore DIR: "difficult" boxes in the
+// same format (render_dataset's ignore/: real bolls the labelling rule does not require); a
+// detection on one is neither a true nor a false positive (VOC difficult, COCO ignore).
 // Stereo mode: renders stereo pairs of a scenario's field (seed S, never used for training) from
 // poses along the first row, runs BollPerception, matches its bolls to the renderer's labels
 // and prints the 3-D error of the located centroids [m] (median, mean, p90) and the share of
 // visible open bolls located within 2 cm.  `--boxes labels|visible` feeds the renderer's boxes
 // (full circle / visible part) instead of the detector's, to measure the stereo alone.
-// stereo/boll_radius defaults to 0 here: the renderer draws each boll as a disc at the depth of
-// its centroid (--boll-radius R overrides).
+// stereo/boll_radius is the config's (the renderer draws an open boll's lint a third of its
+// diameter above the centroid); --boll-radius R overrides it.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -34,6 +36,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "tool_common.h"
 #include "cotton_rover/common/yaml_param_reader.h"
 #include "cotton_rover/perception/boll_perception.h"
 #include "cotton_rover/perception/detection_metrics.h"
@@ -47,10 +50,12 @@ using namespace cotton_rover::perception;
 
 namespace {
 
+using cotton_rover::tools::msSince;
+
 const std::string kPackageDir = COTTON_ROVER_SOURCE_DIR;
 
 struct Options {
-  std::string images, labels, model, config = "config/boll_detector.yaml", json, debug_dir;
+  std::string images, labels, ignore, model, config = "config/boll_detector.yaml", json, debug_dir;
   std::string scenario = "config/scenarios/paper_picking.yaml", boxes = "detector";
   double threshold = NAN, boll_radius = NAN;
   int threads = 0, frames = 40;
@@ -61,18 +66,14 @@ struct Options {
 int usage(const std::string& error) {
   if (!error.empty()) std::cerr << "evaluate_detection: " << error << "\n";
   std::cerr
-      << "usage: evaluate_detection --images DIR --labels DIR [--model PREFIX] [--config YAML]\n"
-         "           [--json OUT] [--threshold T] [--threads N]\n"
+      << "usage: evaluate_detection --images DIR --labels DIR [--ignore DIR] [--model PREFIX]\n"
+         "           [--config YAML] [--json OUT] [--threshold T] [--threads N]\n"
          "       evaluate_detection --stereo [--scenario YAML] [--frames N] [--seed S]\n"
          "           [--model PREFIX] [--config YAML] [--boxes detector|labels|visible]\n"
          "           [--boll-radius R] [--json OUT] [--threads N] [--verbose] [--debug-dir DIR]\n"
          "  PREFIX: PREFIX.cfg, PREFIX.weights, PREFIX.names (default: the config's model,\n"
          "  config/models/boll_tiny).  Relative paths are relative to the package directory.\n";
   return 2;
-}
-
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 bool hasExtension(const std::string& name, const std::vector<std::string>& exts) {
@@ -179,7 +180,7 @@ int runImages(const Options& o) {
   }
   std::vector<ImageDetections> all;
   double total_ms = 0.0;
-  int timed = 0, missing_labels = 0;
+  int timed = 0, missing_labels = 0, difficult = 0;
   const double floor = std::min(threshold, 0.005);  // AP needs the low-scoring boxes too
   for (size_t i = 0; i < names.size(); ++i) {
     const cv::Mat img = cv::imread(o.images + "/" + names[i], cv::IMREAD_COLOR);
@@ -190,6 +191,8 @@ int runImages(const Options& o) {
     ImageDetections im;
     const std::string stem = names[i].substr(0, names[i].find_last_of('.'));
     if (!readLabels(o.labels + "/" + stem + ".txt", img.size(), im.truth, im.truth_class)) ++missing_labels;
+    if (!o.ignore.empty()) readLabels(o.ignore + "/" + stem + ".txt", img.size(), im.ignore, im.ignore_class);
+    difficult += static_cast<int>(im.ignore.size());
     if (i == 0) det->detect(img, floor);  // warm-up: first-frame allocations are not timed
     const auto t0 = std::chrono::steady_clock::now();
     im.detections = det->detect(img, floor);
@@ -204,8 +207,11 @@ int runImages(const Options& o) {
             << det->inputSize().height << ", " << params.detector.resize_mode << ", "
             << det->backendDescription() << ")\n"
             << "precision " << m.precision << ", recall " << m.recall << " at confidence " << threshold
-            << " (TP " << m.true_positives << ", FP " << m.false_positives << ")\n"
-            << "mAP@0.5 " << m.map50 << "\n"
+            << " (TP " << m.true_positives << ", FP " << m.false_positives << ")\n";
+  if (!o.ignore.empty())
+    std::cout << "difficult boxes " << difficult << " (" << o.ignore << "): " << m.ignored
+              << " detections on them, counted neither way\n";
+  std::cout << "mAP@0.5 " << m.map50 << "\n"
             << "ms per frame " << ms << " (mean wall time of detect(), OpenCV threads "
             << cv::getNumThreads() << ")\n";
   if (missing_labels) std::cout << missing_labels << " images had no label file (no boll)\n";
@@ -213,6 +219,7 @@ int runImages(const Options& o) {
                      {"ms_per_frame", num(ms)}, {"images", std::to_string(m.images)},
                      {"truths", std::to_string(m.truths)}, {"true_positives", std::to_string(m.true_positives)},
                      {"false_positives", std::to_string(m.false_positives)}, {"threshold", num(threshold)},
+                     {"difficult", std::to_string(difficult)}, {"ignored", std::to_string(m.ignored)},
                      {"threads", std::to_string(cv::getNumThreads())},
                      {"input_width", std::to_string(det->inputSize().width)},
                      {"input_height", std::to_string(det->inputSize().height)},
@@ -224,9 +231,8 @@ int runImages(const Options& o) {
 int runStereo(const Options& o) {
   BollPerceptionParams params;
   if (!loadConfig(o, params)) return 1;
-  // The renderer draws a boll as a disc at its centroid's depth, so the matched surface already
-  // is the centroid: no radius correction unless asked for.
-  if (!std::isfinite(o.boll_radius)) params.stereo.boll_radius = 0.0;
+  // The renderer draws an open boll's lint a third of its diameter above the centroid, as
+  // config/boll_detector.yaml's stereo/boll_radius assumes; --boll-radius overrides it.
   sim::WorldParams world;
   try {
     const auto errors = sim::loadScenarioFile(resolvePath(o.scenario, kPackageDir), world);
@@ -407,6 +413,7 @@ int main(int argc, char** argv) {
     try {
       if (a == "--images") ok = value(o.images);
       else if (a == "--labels") ok = value(o.labels);
+      else if (a == "--ignore") ok = value(o.ignore);
       else if (a == "--model") ok = value(o.model);
       else if (a == "--config") ok = value(o.config);
       else if (a == "--json") ok = value(o.json);

@@ -15,6 +15,7 @@
 #include <sys/stat.h>
 #include <vector>
 
+#include "tool_common.h"
 #include "cotton_rover/common/yaml_param_reader.h"
 #include "cotton_rover/eval/harvest_run.h"
 #include "cotton_rover/eval/navigation_run.h"
@@ -30,6 +31,10 @@ namespace cp = cotton_rover::perception;
 namespace ct = cotton_rover::task;
 
 namespace {
+
+using cotton_rover::tools::exists;
+using cotton_rover::tools::defaultFile;
+using cotton_rover::tools::jsonString;
 
 int usage(const std::string& error) {
   if (!error.empty()) std::cerr << "evaluate harvest: " << error << "\n";
@@ -50,19 +55,6 @@ int usage(const std::string& error) {
                "                of the detector (stereo and tracker still run): fast tuning runs\n"
                "  --log         print every state transition\n";
   return 2;
-}
-
-bool exists(const std::string& f) {
-  struct stat st;
-  return stat(f.c_str(), &st) == 0;
-}
-
-std::string defaultFile(const std::string& rel) {
-#ifdef COTTON_ROVER_SOURCE_DIR
-  if (!exists(rel) && exists(std::string(COTTON_ROVER_SOURCE_DIR) + "/" + rel))
-    return std::string(COTTON_ROVER_SOURCE_DIR) + "/" + rel;
-#endif
-  return rel;
 }
 
 std::string packageDir(const std::string& config_file) {
@@ -89,17 +81,6 @@ void loadWith(const std::string& file, const std::string& prefix,
   for (const auto& x : e) errors.push_back(file + ": " + x);
   errors.insert(errors.end(), reader.errors().begin(), reader.errors().end());
   for (const auto& k : reader.used()) used[prefix + k] = true;
-}
-
-std::string jsonString(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\', o += c;
-    else if (c == '\n') o += "\\n";
-    else if (static_cast<unsigned char>(c) < 0x20) o += ' ';
-    else o += c;
-  }
-  return o + "\"";
 }
 
 }  // namespace
@@ -165,11 +146,7 @@ int main(int argc, char** argv) {
   }
   det.resolvePaths(packageDir(det_file));
 
-  ev::ReachEnvelope reach;
-  reach.base_y = world.manipulator.base_position[1];
-  reach.base_z = world.manipulator.base_position[2];
-  reach.horizontal_reach = harvest.harvest.horizontal_reach;
-  reach.vertical_travel = std::min(harvest.harvest.vertical_max, world.manipulator.vertical.travel);
+  const ev::ReachEnvelope reach = ev::reachEnvelopeFor(world, harvest.harvest);
 
   ev::HarvestRunResult r;
   std::shared_ptr<const cc::Path> path;

@@ -18,6 +18,7 @@
 #include <sys/stat.h>
 #include <vector>
 
+#include "tool_common.h"
 #include "cotton_rover/common/yaml_param_reader.h"
 #include "cotton_rover/control/path.h"
 #include "cotton_rover/eval/error_stats.h"
@@ -30,6 +31,10 @@ namespace ev = cotton_rover::eval;
 namespace cs = cotton_rover::sim;
 
 namespace {
+
+using cotton_rover::tools::exists;
+using cotton_rover::tools::defaultFile;
+using cotton_rover::tools::jsonString;
 
 int usage(const std::string& error) {
   if (!error.empty()) std::cerr << "evaluate navigation: " << error << "\n";
@@ -50,20 +55,6 @@ int usage(const std::string& error) {
          "  --table     table2 (default): one run, the paper's Table 2 layout;\n"
          "              prelim: the paper's preliminary experiment, one row per case\n";
   return 2;
-}
-
-bool exists(const std::string& f) {
-  struct stat st;
-  return stat(f.c_str(), &st) == 0;
-}
-
-/// A default relative to the working directory, else to the source tree.
-std::string defaultFile(const std::string& rel) {
-#ifdef COTTON_ROVER_SOURCE_DIR
-  if (!exists(rel) && exists(std::string(COTTON_ROVER_SOURCE_DIR) + "/" + rel))
-    return std::string(COTTON_ROVER_SOURCE_DIR) + "/" + rel;
-#endif
-  return rel;
 }
 
 std::string dirName(const std::string& f) {
@@ -172,17 +163,6 @@ bool load(const std::string& scenario, const std::string& config,
   }
   out.path_warnings = ev::checkPathAgainstScenario(*out.path, out.world, out.nav);
   return true;
-}
-
-std::string jsonString(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\', o += c;
-    else if (c == '\n') o += "\\n";
-    else if (static_cast<unsigned char>(c) < 0x20) o += ' ';
-    else o += c;
-  }
-  return o + "\"";
 }
 
 std::string jsonStats(const ev::ErrorStats& s) {

@@ -5,11 +5,15 @@
 //
 //   render_dataset --out DIR --count N --seed S [--scenario FILE] [--stereo]
 //       [--width W --height H] [--min-visible F] [--min-size PX] [--max-overlap IOU]
-//       [--see-through-bolls] [--meta]
+//       [--see-through-bolls] [--visibility] [--meta]
 //
 // DIR/images/<stem>.png   left image (BGR PNG)
 // DIR/labels/<stem>.txt   one line per labelled boll: "0 cx cy w h", normalised to the image
+// DIR/ignore/<stem>.txt   every other open boll in view (box >= 2 px): the evaluation's "difficult"
+//                         boxes, a detection on one is neither right nor wrong
 // DIR/right/<stem>.png    right image (--stereo)
+// DIR/visibility/<stem>.txt  every open boll in view: "0 cx cy w h share labelled" with the
+//                         visible share of its in-frame disc (--visibility; soft training targets)
 // DIR/meta/<stem>.txt     every boll in view: state, visibility, boxes, depth, labelled (--meta)
 #include <sys/stat.h>
 
@@ -28,6 +32,7 @@
 #include <Eigen/Geometry>
 #include <opencv2/imgcodecs.hpp>
 
+#include "tool_common.h"
 #include "cotton_rover/sim/camera.h"
 #include "cotton_rover/sim/field.h"
 #include "cotton_rover/sim/rng.h"
@@ -38,6 +43,9 @@
 namespace cs = cotton_rover::sim;
 
 namespace {
+
+using cotton_rover::tools::exists;
+using cotton_rover::tools::defaultFile;
 
 /// Command line.
 struct Options {
@@ -52,6 +60,7 @@ struct Options {
   double max_overlap = 0.45;  // labelling rule: IoU with a nearer labelled box
   bool see_through = false;   // labelling rule: nearer open bolls do not count as hiding
   bool meta = false;
+  bool visibility = false;
 };
 
 int usage(const std::string& error) {
@@ -59,8 +68,8 @@ int usage(const std::string& error) {
   std::cerr
       << "usage: render_dataset --out DIR --count N --seed S [--scenario FILE] [--stereo]\n"
          "           [--width W --height H] [--min-visible F] [--min-size PX]\n"
-         "           [--max-overlap IOU] [--see-through-bolls] [--meta]\n"
-         "  --out         output directory (images/, labels/, right/ with --stereo)\n"
+         "           [--max-overlap IOU] [--see-through-bolls] [--visibility] [--meta]\n"
+         "  --out         output directory (images/, labels/, ignore/, right/ with --stereo)\n"
          "  --count       number of images (1..1000000)\n"
          "  --seed        dataset seed (0..2^31-1): same seed, same images\n"
          "  --scenario    simulator scenario whose field and camera are varied\n"
@@ -78,27 +87,15 @@ int usage(const std::string& error) {
          "                (default 0.45, the detector's NMS threshold)\n"
          "  --see-through-bolls  nearer open bolls do not count as hiding: a boll behind one is\n"
          "                measured and boxed as if it were not there (its box runs under it)\n"
+         "  --visibility  write visibility/<stem>.txt: every open boll in view, \"0 cx cy w h\n"
+         "                share labelled\" (share: visible share of its in-frame disc)\n"
          "  --meta        write meta/<stem>.txt: every boll in view, labelled or not\n";
   return 2;
-}
-
-bool exists(const std::string& f) {
-  struct stat st;
-  return stat(f.c_str(), &st) == 0;
 }
 
 bool makeDir(const std::string& d) {
   if (exists(d)) return true;
   return mkdir(d.c_str(), 0755) == 0;
-}
-
-/// A default relative to the working directory, else to the source tree.
-std::string defaultFile(const std::string& rel) {
-#ifdef COTTON_ROVER_SOURCE_DIR
-  if (!exists(rel) && exists(std::string(COTTON_ROVER_SOURCE_DIR) + "/" + rel))
-    return std::string(COTTON_ROVER_SOURCE_DIR) + "/" + rel;
-#endif
-  return rel;
 }
 
 bool parseNumber(const std::string& s, double& v) {
@@ -133,6 +130,8 @@ bool parse(int argc, char** argv, Options& o, std::string& error) {
       o.stereo = true;
     } else if (a == "--meta") {
       o.meta = true;
+    } else if (a == "--visibility") {
+      o.visibility = true;
     } else if (a == "--count") {
       if (!value(v, 1, 1e6)) return false;
       if (v != std::floor(v)) return error = "--count must be a whole number", false;
@@ -411,7 +410,7 @@ int main(int argc, char** argv) {
     std::cerr << "render_dataset: " << o.scenario << ": " << e.what() << "\n";
     return 1;
   }
-  for (const std::string& d : {o.out, o.out + "/images", o.out + "/labels"}) {
+  for (const std::string& d : {o.out, o.out + "/images", o.out + "/labels", o.out + "/ignore"}) {
     if (!makeDir(d)) {
       std::cerr << "render_dataset: cannot create " << d << "\n";
       return 1;
@@ -419,6 +418,8 @@ int main(int argc, char** argv) {
   }
   if (o.stereo && !makeDir(o.out + "/right")) return std::cerr << "render_dataset: cannot create right/\n", 1;
   if (o.meta && !makeDir(o.out + "/meta")) return std::cerr << "render_dataset: cannot create meta/\n", 1;
+  if (o.visibility && !makeDir(o.out + "/visibility"))
+    return std::cerr << "render_dataset: cannot create visibility/\n", 1;
 
   const auto t0 = std::chrono::steady_clock::now();  // tool progress report only
   long total_labels = 0, total_open = 0, total_closed = 0, min_labels = 1 << 30, max_labels = 0;
@@ -438,11 +439,12 @@ int main(int argc, char** argv) {
     const Eigen::Isometry3d base = basePose(field, s);
     cv::Mat left, right;
     std::vector<cs::BollLabel> labels;
-    renderer.renderView(field, base * cs::opticalInBase(s.camera, false), 2 * static_cast<uint64_t>(i), left,
-                        &labels);
+    const Eigen::Isometry3d left_in_map = base * cs::opticalInBase(s.camera, false);
+    const Eigen::Vector3d eye = left_in_map.translation();  // both views draw the same lint surface
+    renderer.renderView(field, left_in_map, 2 * static_cast<uint64_t>(i), left, &labels, &eye);
     if (o.stereo)
       renderer.renderView(field, base * cs::opticalInBase(s.camera, true), 2 * static_cast<uint64_t>(i) + 1,
-                          right, nullptr);
+                          right, nullptr, &eye);
     addNoise(left, s.noise, s.noise_seed);
     if (o.stereo) addNoise(right, s.noise, s.noise_seed ^ 0x5A5A5A5AULL);
     const std::string stem = stemOf(o.seed, i);
@@ -452,7 +454,12 @@ int main(int argc, char** argv) {
     measureVisibility(field, renderer, base * cs::opticalInBase(s.camera, false), o.see_through, cands);
     applyRule(cands, W, H, o.min_visible, o.min_size * W / 1280.0, o.max_overlap);
     std::ofstream lab(o.out + "/labels/" + stem + ".txt");
-    std::ofstream meta;
+    std::ofstream ign(o.out + "/ignore/" + stem + ".txt");
+    std::ofstream meta, vis;
+    if (o.visibility) {
+      vis.open(o.out + "/visibility/" + stem + ".txt");
+      vis << std::fixed << std::setprecision(6);
+    }
     if (o.meta) {
       meta.open(o.out + "/meta/" + stem + ".txt");
       meta << "# id state(0 closed,1 open) labelled visible_fraction disc_x disc_y disc_w disc_h"
@@ -460,6 +467,7 @@ int main(int argc, char** argv) {
     }
     long n = 0;
     lab << std::fixed << std::setprecision(6);
+    ign << std::fixed << std::setprecision(6);
     for (const Candidate& c : cands) {
       const cs::BollLabel& b = c.label;
       if (b.state == cs::BollState::kOpen) ++total_open;
@@ -470,15 +478,22 @@ int main(int argc, char** argv) {
              << " " << b.visible_box.y << " " << b.visible_box.width << " " << b.visible_box.height << " "
              << b.depth << " " << c.visible << " " << c.box.x << " " << c.box.y << " " << c.box.width << " "
              << c.box.height << "\n";
-      if (!c.keep) continue;
       const cv::Rect& v = c.box;
       const double cx = (v.x + 0.5 * v.width) / W, cy = (v.y + 0.5 * v.height) / H;
       const double w = static_cast<double>(v.width) / W, h = static_cast<double>(v.height) / H;
       if (!(std::isfinite(cx) && std::isfinite(cy) && w > 0 && h > 0)) continue;
+      if (o.visibility && b.state == cs::BollState::kOpen)
+        vis << "0 " << cx << " " << cy << " " << w << " " << h << " " << c.visible << " " << c.keep << "\n";
+      if (!c.keep) {
+        // A real boll the rule does not require: finding it is not a false positive.
+        if (b.state == cs::BollState::kOpen && v.width >= 2 && v.height >= 2)
+          ign << "0 " << cx << " " << cy << " " << w << " " << h << "\n";
+        continue;
+      }
       lab << "0 " << cx << " " << cy << " " << w << " " << h << "\n";
       ++n;
     }
-    if (!lab || !cv::imwrite(o.out + "/images/" + stem + ".png", left, png) ||
+    if (!lab || !ign || !cv::imwrite(o.out + "/images/" + stem + ".png", left, png) ||
         (o.stereo && !cv::imwrite(o.out + "/right/" + stem + ".png", right, png))) {
       std::cerr << "render_dataset: cannot write " << stem << " in " << o.out << "\n";
       return 1;

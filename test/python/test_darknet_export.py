@@ -1,6 +1,6 @@
 """Darknet export of the boll detector: a small random model written as .cfg/.weights loads in
 OpenCV DNN and gives the torch model's decoded outputs; the weights round-trip; the letterbox
-matches the C++ Detector's geometry.
+matches the C++ Detector's geometry; augmented boxes follow the image; bad labels are skipped.
 
   /usr/bin/python3 -m unittest test/python/test_darknet_export.py
   /usr/bin/python3 test/python/test_darknet_export.py
@@ -20,7 +20,7 @@ sys.path.insert(0, os.path.join(HERE, "..", "..", "scripts"))
 import cv2  # noqa: E402
 import torch  # noqa: E402
 
-from detector import darknet, data, model as dmodel  # noqa: E402
+from detector import augment, darknet, data, metrics, model as dmodel  # noqa: E402
 
 ANCHORS = [(6, 7), (10, 9), (12, 14), (18, 16), (24, 26), (34, 30)]
 
@@ -122,6 +122,48 @@ class DarknetExportTest(unittest.TestCase):
         self.assertEqual(int(out[100, 300, 0]), 255)
         box = np.array([[100.0, 50.0, 200.0, 150.0]])
         np.testing.assert_allclose(g.to_image(g.to_net(box)), box, atol=1e-9)
+
+    def test_augmented_boxes_follow_the_image(self):
+        # A white disc on grey: after every random crop / zoom / rotation / shear / flip / quarter
+        # turn the transformed box must still frame the disc's pixels.
+        img = np.full((288, 512, 3), 90, np.uint8)
+        cv2.circle(img, (300, 140), 20, (255, 255, 255), -1)
+        sample = data.Sample("s", img, np.array([[280.0, 120.0, 320.0, 160.0]], np.float32), np.zeros(1, np.int64))
+        cfg = augment.AugmentConfig(p_blur=0, p_sharpen=0, p_noise=0, p_salt=0, p_dropout=0, p_gamma=0,
+                                    p_equalize=0, p_hsv=0, p_channel=0)
+        rng = np.random.default_rng(3)
+        checked = 0
+        for _ in range(200):
+            crop, boxes, cls, obj, ign = augment.random_crop(sample, 256, 256, rng, cfg)
+            ys, xs = np.nonzero(crop[:, :, 0] > 200)
+            if len(boxes) == 0 or len(xs) < 200 or xs.min() == 0 or ys.min() == 0 or \
+                    xs.max() == 255 or ys.max() == 255:
+                continue  # disc cut by the crop edge or out of it
+            truth = np.array([[xs.min(), ys.min(), xs.max() + 1, ys.max() + 1]], np.float64)
+            self.assertGreater(metrics.iou_matrix(boxes[:1], truth)[0, 0], 0.8)
+            self.assertEqual(float(obj[0]), 1.0)
+            checked += 1
+        self.assertGreater(checked, 50)
+
+    def test_difficult_boxes_counted_neither_way(self):
+        # One boll to find, one difficult boll: a detection on the difficult one is neither a
+        # true nor a false positive; a detection on nothing is false.
+        truth = np.array([[0.0, 0.0, 20.0, 20.0]])
+        difficult = np.array([[100.0, 0.0, 120.0, 20.0]])
+        dets = np.array([[0.0, 0.0, 20.0, 20.0], [101.0, 0.0, 121.0, 20.0], [300.0, 0.0, 320.0, 20.0]])
+        scores = np.array([0.9, 0.8, 0.7])
+        ev = metrics.Evaluator()
+        ev.add("a", dets, scores, truth, difficult)
+        p, r, tp, fp, fn = ev.at(0.5)
+        self.assertEqual((tp, fp, fn), (1, 1, 0))
+        self.assertEqual(ev.ignored(0.5), 1)
+        strict = metrics.Evaluator()
+        strict.add("a", dets, scores, truth)
+        self.assertEqual(strict.at(0.5)[3], 2)
+
+    def test_soft_targets(self):
+        # 0.5 at the labelling rule's 40 % visible share, 0 and 1 at the band's ends.
+        np.testing.assert_allclose(data.soft_target([0.0, 0.2, 0.4, 0.6, 1.0]), [0, 0, 0.5, 1, 1])
 
     def test_bad_labels_skipped(self):
         path = os.path.join(self.tmp.name, "l.txt")

@@ -67,3 +67,31 @@ TEST(DetectionMetrics, PerfectAndEmpty) {
   EXPECT_DOUBLE_EQ(none.map50, 0.0);
   EXPECT_DOUBLE_EQ(averagePrecision({}, {}), 0.0);
 }
+
+TEST(DetectionMetrics, DifficultBoxesAreNeitherFoundNorFalse) {
+  // One boll to find, one difficult boll (a real one the rule does not require), one of another
+  // class's difficult box.
+  ImageDetections a;
+  a.truth = {cv::Rect2d(0, 0, 20, 20)};
+  a.ignore = {cv::Rect2d(100, 0, 20, 20), cv::Rect2d(200, 0, 20, 20)};
+  a.ignore_class = {0, 1};
+  a.detections = {det(0, 0, 0.9f),      // TP
+                  det(101, 0, 0.8f),    // on the difficult boll: left out
+                  det(200, 0, 0.7f),    // on a difficult box of class 1 only: FP
+                  det(1, 0, 0.6f)};     // duplicate of the TP: still FP, the truth is taken
+  const DetectionMetrics m = evaluateDetections({a}, 0.5);
+  EXPECT_EQ(m.truths, 1);
+  EXPECT_EQ(m.ignored, 1);
+  EXPECT_EQ(m.detections, 3);
+  EXPECT_EQ(m.true_positives, 1);
+  EXPECT_EQ(m.false_positives, 2);
+  EXPECT_DOUBLE_EQ(m.recall, 1.0);
+  // AP: TP first, then two FPs -> 1.0; the ignored detection does not enter the curve.
+  EXPECT_DOUBLE_EQ(m.map50, 1.0);
+  // Without the difficult boxes the same detection is a false positive.
+  a.ignore.clear();
+  a.ignore_class.clear();
+  const DetectionMetrics strict = evaluateDetections({a}, 0.5);
+  EXPECT_EQ(strict.false_positives, 3);
+  EXPECT_EQ(strict.ignored, 0);
+}

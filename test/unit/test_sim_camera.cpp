@@ -57,8 +57,9 @@ CameraParams cam() {
 }
 }  // namespace
 
-// An open boll's lint is drawn at its dome surface, a third of its diameter above the centroid:
-// the disparity is f B / Z of that surface, the label's depth the centroid's.
+// An open boll's lint is drawn at its dome surface, a third of its diameter from the centroid
+// towards the left camera: its image centre is the centroid's projection, its disparity f B / Z of
+// that surface (on the left ray through the centroid), the label's depth the centroid's.
 TEST(StereoCamera, DisparityOfARenderedBollIsFBOverZ) {
   const CameraParams p = cam();
   StereoRenderer r(p, 1);
@@ -70,12 +71,14 @@ TEST(StereoCamera, DisparityOfARenderedBollIsFBOverZ) {
     double ul, vl, ur, vr;
     ASSERT_TRUE(whiteCentroid(fr.left, ul, vl));
     ASSERT_TRUE(whiteCentroid(fr.right, ur, vr));
-    const double Z = 1.83 - c.z - f.bolls()[0].diameter / 3.0;  // the surface seen
+    // The centroid in the left optical frame (x = rover's right, y = rover's back, z = down).
+    const Eigen::Vector3d centroid(-(c.dy - 0.06), -c.dx, 1.83 - c.z);
+    const double Z = centroid.z() * (1.0 - f.bolls()[0].diameter / 3.0 / centroid.norm());  // the surface seen
     EXPECT_NEAR(ul - ur, p.fx * p.baseline / Z, 0.5) << "boll at height " << c.z;
     EXPECT_NEAR(vl, vr, 0.2) << "rectified: same row";
-    // Image top = forward, image right = rover's right.
-    EXPECT_NEAR(ul, p.cx + p.fx * (-(c.dy - 0.06)) / Z, 0.5);
-    EXPECT_NEAR(vl, p.cy + p.fy * (-c.dx) / Z, 0.5);
+    // Image top = forward, image right = rover's right; the lint is centred on the centroid's ray.
+    EXPECT_NEAR(ul, p.cx + p.fx * centroid.x() / centroid.z(), 0.5);
+    EXPECT_NEAR(vl, p.cy + p.fy * centroid.y() / centroid.z(), 0.5);
     ASSERT_EQ(fr.left_labels.size(), 1u);
     EXPECT_NEAR(fr.left_labels[0].depth, 1.83 - c.z, 1e-9);  // the centroid's
     EXPECT_GT(fr.left_labels[0].visible_fraction, 0.95);

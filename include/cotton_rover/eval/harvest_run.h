@@ -59,6 +59,10 @@ struct HarvestRunResult {
 /// `min_visible`, as detections (confidence = visible fraction, best first).
 std::vector<perception::Detection> truthDetections(const sim::StereoFrame& frame, double min_visible);
 
+/// The workspace the picking table counts as reachable: the scenario's manipulator mount with the
+/// harvest's horizontal reach and the shorter of its vertical limit and the axis' travel.
+ReachEnvelope reachEnvelopeFor(const sim::WorldParams& world, const task::HarvestParams& harvest);
+
 /// The scenario's rows as a path that starts `lead_in` [m] before the first row (the rover starts
 /// on the row's extension; the harvest needs path progress, and room to creep back, from there).
 control::Path harvestPathForScenario(const sim::WorldParams& world, const control::NavigationConfig& nav,

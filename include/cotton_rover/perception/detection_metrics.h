@@ -4,7 +4,10 @@
 /// average precision at IoU 0.5 (PASCAL VOC 2010+ all-point interpolation), per class and
 /// their mean (mAP@0.5).  Matching as in VOC: detections in order of decreasing score, each
 /// matched to the unmatched ground-truth box of its class with the highest IoU >= the IoU
-/// threshold; a detection whose best box is already taken is a false positive.
+/// threshold; a detection whose best box is already taken is a false positive.  "Difficult"
+/// boxes (VOC's difficult flag, COCO's ignore regions: here the real bolls the labelling rule does
+/// not require) are neither: a detection that matches no ground truth but overlaps one of them by
+/// IoU >= the threshold is left out of the counts and of AP, and they are never missed.
 
 #include <map>
 #include <vector>
@@ -20,6 +23,8 @@ namespace perception {
 struct ImageDetections {
   std::vector<cv::Rect2d> truth;    ///< ground-truth boxes [px]
   std::vector<int> truth_class;     ///< one per box; empty = every box class 0
+  std::vector<cv::Rect2d> ignore;   ///< difficult boxes [px]: neither to find nor false
+  std::vector<int> ignore_class;    ///< one per ignore box; empty = every box class 0
   std::vector<Detection> detections;  ///< every detection, any score (AP uses them all)
 };
 
@@ -27,9 +32,10 @@ struct ImageDetections {
 struct DetectionMetrics {
   int images = 0;
   int truths = 0;                ///< ground-truth boxes
-  int detections = 0;            ///< detections at or above the threshold
+  int detections = 0;            ///< detections at or above the threshold, less the ignored
   int true_positives = 0;        ///< at the threshold
   int false_positives = 0;       ///< at the threshold
+  int ignored = 0;               ///< detections at the threshold on difficult boxes (not counted)
   double precision = 0.0;        ///< TP / detections at the threshold (0 when none)
   double recall = 0.0;           ///< TP / truths (0 when no truth)
   double map50 = 0.0;            ///< mean over classes with ground truth of their AP

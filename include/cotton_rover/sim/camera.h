@@ -111,8 +111,13 @@ class StereoRenderer {
   StereoFrame render(const Field& field, const Eigen::Isometry3d& base_in_map, int64_t stamp_ns) const;
 
   /// Render one view from the optical frame `optical_in_map`; labels when `labels` != nullptr.
+  /// An open boll's lint is drawn 2/3 of its radius from the centroid towards `eye` (map; default
+  /// this view's optical centre): the top of a dome seen from there.  A stereo pair passes the
+  /// left camera's centre for both views, so both draw the same 3-D lint surface and the
+  /// disparity is that surface's, on the left ray through the centroid.
   void renderView(const Field& field, const Eigen::Isometry3d& optical_in_map, uint64_t noise_key,
-                  cv::Mat& image, std::vector<BollLabel>* labels) const;
+                  cv::Mat& image, std::vector<BollLabel>* labels,
+                  const Eigen::Vector3d* eye = nullptr) const;
 
   const CameraParams& params() const { return params_; }
 

@@ -1,0 +1,45 @@
+#pragma once
+// Small helpers shared by the offline tools in src/tools/ (evaluate_*, benchmark_*,
+// render_dataset): files, default paths, JSON strings, wall time for progress reports.
+#include <sys/stat.h>
+
+#include <chrono>
+#include <string>
+
+namespace cotton_rover {
+namespace tools {
+
+/// The path exists (file or directory).
+inline bool exists(const std::string& f) {
+  struct stat st;
+  return stat(f.c_str(), &st) == 0;
+}
+
+/// A default relative to the working directory, else to the source tree.
+inline std::string defaultFile(const std::string& rel) {
+#ifdef COTTON_ROVER_SOURCE_DIR
+  if (!exists(rel) && exists(std::string(COTTON_ROVER_SOURCE_DIR) + "/" + rel))
+    return std::string(COTTON_ROVER_SOURCE_DIR) + "/" + rel;
+#endif
+  return rel;
+}
+
+/// `s` as a JSON string literal (quotes and backslashes escaped, control characters blanked).
+inline std::string jsonString(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\', o += c;
+    else if (c == '\n') o += "\\n";
+    else if (static_cast<unsigned char>(c) < 0x20) o += ' ';
+    else o += c;
+  }
+  return o + "\"";
+}
+
+/// Milliseconds of wall time since `t0` (tool timing and progress only, never in a core).
+inline double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace tools
+}  // namespace cotton_rover
