@@ -11,8 +11,8 @@ model is exported, loaded back with cv2.dnn.readNetFromDarknet and checked again
 evaluated with OpenCV on a held-out set (--eval-data DIR, or --eval-render N --eval-seed S):
 precision / recall / AP@0.5 and ms per frame at 1280x720 on one thread, letterbox included,
 with DIR/ignore/ boxes (bolls the labelling rule does not require) counted neither way.  The
-confidence threshold is the best-F1 one on a separate validation set (--val-data DIR, or
---val-render N --val-seed S), never on the held-out set.
+confidence threshold is chosen on a separate validation set (--val-data DIR, or --val-render N
+--val-seed S; the lowest with precision >= --min-precision), never on the held-out set.
 Seeded: the same command gives the same model.  See docs/detection_training.md.
 """
 
@@ -86,7 +86,7 @@ def render(tool, count, seed, work, scenario=None, rule=RULE_ARGS):
 
 def kmeans_anchors(samples, k, seed):
     """k anchors (w, h) by k-means with 1 - IoU distance over every box, sorted by area."""
-    boxes = [s.boxes[s.targets >= 0.5] for s in samples]  # labelled boxes (soft sets: share >= rule)
+    boxes = [s.boxes[s.labelled] for s in samples]  # the boxes the labelling rule requires
     wh = np.concatenate([np.stack([b[:, 2] - b[:, 0], b[:, 3] - b[:, 1]], 1) for b in boxes if len(b)],
                         0).astype(np.float64)
     wh = wh[(wh > 1).all(1)]
@@ -224,15 +224,21 @@ def darknet_thresh(prefix):
 CONF_GRID = [round(0.05 * k, 2) for k in range(1, 15)]  # 0.05 .. 0.70
 
 
-def choose_confidence(ev):
-    """The confidence of best F1 on a validation set (ties: the higher one), and its (P, R)."""
+def choose_confidence(ev, min_precision):
+    """The operating point on a validation set: the lowest confidence of CONF_GRID whose precision
+    is at least `min_precision` (a harvester wants every boll it can get at a bounded false-positive
+    rate); the best-F1 one when none reaches it.  Returns (confidence, precision, recall, rule)."""
+    for th in CONF_GRID:
+        p, r = ev.at(th)[:2]
+        if p >= min_precision:
+            return th, p, r, "lowest with precision >= %.2f" % min_precision
     best = None
     for th in CONF_GRID:
         p, r = ev.at(th)[:2]
         f1 = 2 * p * r / max(p + r, 1e-9)
         if best is None or f1 >= best[0] - 1e-12:
             best = (f1, th, p, r)
-    return best[1], best[2], best[3]
+    return best[1], best[2], best[3], "best F1 (no confidence reaches precision %.2f)" % min_precision
 
 
 def evaluate(prefix, eval_set, nms_iou, details=False):
@@ -248,6 +254,7 @@ def evaluate(prefix, eval_set, nms_iou, details=False):
 
 def time_frames(prefix, eval_set, n=60):
     """Median ms per 1280x720 frame (letterbox + blob + forward) on one thread."""
+    threads = cv2.getNumThreads()
     cv2.setNumThreads(1)
     det = darknet.CvDetector(prefix)
     frames = [bgr for _, bgr, _, _ in eval_set[:10]]
@@ -258,7 +265,7 @@ def time_frames(prefix, eval_set, n=60):
         t = time.perf_counter()
         det.forward_image(frames[i % len(frames)])
         ts.append(time.perf_counter() - t)
-    cv2.setNumThreads(2)
+    cv2.setNumThreads(threads)
     return 1e3 * float(np.median(ts)), frames[0].shape[1], frames[0].shape[0]
 
 
@@ -279,15 +286,17 @@ def parse_args(argv):
     p.add_argument("--eval-seed", type=int, default=777, help="held-out render seed (default 777)")
     p.add_argument("--val-data", default=None, help="validation YOLO-layout set that chooses the confidence "
                    "threshold (default: rendered when training renders)")
-    p.add_argument("--val-render", type=int, default=100, help="validation rendered images (default 100)")
+    p.add_argument("--val-render", type=int, default=200, help="validation rendered images (default 200)")
+    p.add_argument("--min-precision", type=float, default=0.96, help="the confidence threshold is the lowest "
+                   "whose validation precision reaches this (default 0.96)")
     p.add_argument("--val-seed", type=int, default=2, help="validation render seed (default 2)")
     p.add_argument("--out", default=os.path.join(REPO, "config", "models", "boll_tiny"),
                    help="output prefix: PREFIX.cfg, .weights, .names (default config/models/boll_tiny)")
     p.add_argument("--names", default="open_boll", help="comma-separated class names (default open_boll)")
     p.add_argument("--init", default=None, help="start from this PREFIX.cfg/.weights (fine-tuning; keeps its "
                    "architecture, input size and anchors)")
-    p.add_argument("--net-width", type=int, default=512, help="network input width, multiple of 32 (512)")
-    p.add_argument("--net-height", type=int, default=288, help="network input height, multiple of 32 (288)")
+    p.add_argument("--net-width", type=int, default=640, help="network input width, multiple of 32 (640)")
+    p.add_argument("--net-height", type=int, default=352, help="network input height, multiple of 32 (352)")
     p.add_argument("--width-mult", type=float, default=1.0, help="channel multiplier (1.0)")
     p.add_argument("--epochs", type=int, default=35)
     p.add_argument("--batch", type=int, default=16)
@@ -296,13 +305,17 @@ def parse_args(argv):
     p.add_argument("--zoom", type=float, nargs=2, default=[0.75, 1.35], help="crop zoom range (0.75 1.35)")
     p.add_argument("--rule", default=RULE_ARGS, help="render_dataset labelling-rule arguments (default \"%s\")"
                    % RULE_ARGS)
+    p.add_argument("--soft-band", type=float, nargs=2, default=list(data.SOFT_BAND), metavar=("LO", "HI"),
+                   help="graded objectness of open bolls from their visible share (rendered sets): 0 at LO, "
+                   "1 at HI (default %g %g)" % data.SOFT_BAND)
     p.add_argument("--lr", type=float, default=3e-3)
     p.add_argument("--weight-decay", type=float, default=5e-4)
     p.add_argument("--ema", type=float, default=0.999)
-    p.add_argument("--conf", type=float, default=None, help="confidence threshold (default: best F1 on the "
-                   "validation set, else 0.5)")
+    p.add_argument("--conf", type=float, default=None, help="confidence threshold (default: chosen on the "
+                   "validation set, see --min-precision; 0.5 without one)")
     p.add_argument("--nms", type=float, default=0.45, help="NMS IoU (default 0.45, as the Detector)")
-    p.add_argument("--threads", type=int, default=2, help="torch / OpenCV threads (default 2)")
+    p.add_argument("--threads", type=int, default=1,
+                   help="torch / OpenCV threads (default 1, as the shipped model: the weights depend on it)")
     p.add_argument("--limit", type=int, default=None, help="use at most this many training images")
     a = p.parse_args(argv)
     if a.render is None and not a.data:
@@ -337,9 +350,9 @@ def main(argv=None):
         dirs.append(render(tool, args.render, args.seed, args.work, args.scenario, args.rule))
     samples = []
     for d in dirs:
-        s = data.load_dataset(d, net_w, net_h, len(names), args.limit)
+        s = data.load_dataset(d, net_w, net_h, len(names), args.limit, band=tuple(args.soft_band))
         n_soft = sum(int((x.targets < 1).sum()) for x in s)
-        log("  %s: %d images, %d boxes%s" % (d, len(s), sum(int((x.targets >= 0.5).sum()) for x in s),
+        log("  %s: %d images, %d boxes%s" % (d, len(s), sum(int(x.labelled.sum()) for x in s),
                                             ", soft objectness targets from visibility/ (%d graded)" % n_soft
                                             if n_soft else ""))
         samples += s
@@ -351,7 +364,7 @@ def main(argv=None):
         tool = tool or find_render_tool(args.render_tool)
         eval_dir = render(tool, args.eval_render, args.eval_seed, args.work, args.scenario, args.rule)
     eval_set = data.load_eval_set(eval_dir, len(names))
-    log("  held-out %s: %d images, %d boxes" % (eval_dir, len(eval_set), sum(len(l) for _, _, l in eval_set)))
+    log("  held-out %s: %d images, %d boxes" % (eval_dir, len(eval_set), sum(len(l) for _, _, l, _ in eval_set)))
 
     if init is not None:
         model = init.train()
@@ -388,9 +401,9 @@ def main(argv=None):
             val_dir = render(tool, args.val_render, args.val_seed, args.work, args.scenario, args.rule)
         if val_dir is not None:
             val = evaluate(args.out, data.load_eval_set(val_dir, len(names)), args.nms)
-            args.conf, vp, vr = choose_confidence(val)
-            log("== confidence threshold %.2f: best F1 on the validation set %s (precision %.4f recall %.4f)"
-                % (args.conf, val_dir, vp, vr))
+            args.conf, vp, vr, rule = choose_confidence(val, args.min_precision)
+            log("== confidence threshold %.2f: %s on the validation set %s (precision %.4f recall %.4f)"
+                % (args.conf, rule, val_dir, vp, vr))
         else:
             args.conf = 0.5
             log("== confidence threshold 0.50 (no validation set: --val-data DIR chooses one)")

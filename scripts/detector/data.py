@@ -107,25 +107,28 @@ def list_images(directory):
     return out
 
 
-# Soft objectness targets from the visible share (rendered sets): 0 at SOFT_LO, 0.5 at the
-# labelling rule's 0.4, 1 from SOFT_HI.  A detector cannot tell 38 % from 42 % of a 15 px disc:
-# graded targets teach it the share as a quantity instead of a coin toss near the threshold, and
-# a score of 0.5 then means "at the rule's threshold".
-SOFT_LO, SOFT_HI = 0.2, 0.6
+# Graded objectness targets from the visible share (rendered sets): 1 for every boll the labelling
+# rule requires; below the rule's share (0.4) linear from 0 at band[0] to 1 at band[1].  A
+# detector cannot tell 38 % from 42 % of a 15 px disc: graded targets teach it the share as a
+# quantity instead of a coin toss at the rule's threshold.
+SOFT_BAND = (0.1, 0.4)
 
 
-def soft_target(share):
-    return np.clip((np.asarray(share, np.float64) - SOFT_LO) / (SOFT_HI - SOFT_LO), 0.0, 1.0)
+def soft_target(share, band=SOFT_BAND):
+    lo, hi = band
+    return np.clip((np.asarray(share, np.float64) - lo) / (hi - lo), 0.0, 1.0)
 
 
 class Sample:
-    """One letterboxed image (RGB uint8, net size) with boxes in net px, their classes and
-    objectness targets (1 for plain labels), and boxes the loss ignores."""
-    __slots__ = ("stem", "image", "boxes", "classes", "targets", "ignore")
+    """One letterboxed image (RGB uint8, net size) with boxes in net px, their classes, objectness
+    targets (1 for plain labels) and whether the labelling rule requires them, and boxes the loss
+    ignores."""
+    __slots__ = ("stem", "image", "boxes", "classes", "targets", "labelled", "ignore")
 
-    def __init__(self, stem, image, boxes, classes, targets=None, ignore=None):
+    def __init__(self, stem, image, boxes, classes, targets=None, ignore=None, labelled=None):
         self.stem, self.image, self.boxes, self.classes = stem, image, boxes, classes
         self.targets = np.ones(len(boxes), np.float32) if targets is None else targets
+        self.labelled = np.ones(len(boxes), bool) if labelled is None else labelled
         self.ignore = np.zeros((0, 4), np.float32) if ignore is None else ignore
 
 
@@ -151,7 +154,8 @@ def read_visibility(path, w, h):
     return boxes, a[:, 4], a[:, 5] > 0.5
 
 
-def load_dataset(directory, net_w, net_h, num_classes, limit=None, log=sys.stdout, soft=True):
+def load_dataset(directory, net_w, net_h, num_classes, limit=None, log=sys.stdout, soft=True,
+                 band=SOFT_BAND):
     """Every image of a YOLO-layout directory letterboxed to the network input; with `soft` and a
     visibility/ file (rendered sets, one class) the soft objectness targets."""
     items = list_images(directory)
@@ -170,14 +174,16 @@ def load_dataset(directory, net_w, net_h, num_classes, limit=None, log=sys.stdou
         vis = read_visibility(os.path.join(directory, "visibility", stem + ".txt"), w, h) if soft else None
         if vis is not None and num_classes == 1:
             vb, share, labelled = vis
-            t = soft_target(share)
-            # Labelled: graded target (>= 0.5).  Below the rule's share: graded (< 0.5) where a
-            # part shows, plain negative where hardly anything does.  At or above the share but
-            # not labelled (too small, or overlapping a nearer label): ignored.
+            t = soft_target(share, band)
+            # Labelled: the band's target at its share (1 when the band ends at or below the
+            # rule's share).  Below the rule's share: graded where a part shows, plain negative
+            # where hardly anything does.  At or above the share but not labelled (too small, or
+            # overlapping a nearer label): ignored.
             pos = labelled | (~labelled & (share < 0.4) & (t > 0))
             ign = ~labelled & (share >= 0.4)
             samples.append(Sample(stem, rgb, g.to_net(vb[pos]).astype(np.float32), np.zeros(int(pos.sum()), np.int64),
-                                  t[pos].astype(np.float32), g.to_net(vb[ign]).astype(np.float32)))
+                                  t[pos].astype(np.float32), g.to_net(vb[ign]).astype(np.float32),
+                                  labelled[pos]))
             continue
         boxes = g.to_net(lab[:, 1:5]) if len(lab) else np.zeros((0, 4))
         samples.append(Sample(stem, rgb, boxes.astype(np.float32), lab[:, 0].astype(np.int64)))

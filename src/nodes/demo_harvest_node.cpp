@@ -1,9 +1,10 @@
 // demo_harvest: the demo's harvest report.  Watches the harvest node (harvest/state), the true
 // pose (ground_truth/odom) and the bolls' fates (ground_truth/bolls); when the harvest ends (or
 // the time runs out) prints the paper's picking table beside its navigation table and exits
-// (0 = the harvest finished and picked bolls; the targets are printed, met or not).  Core: cotton_rover::demo::HarvestDemo.  The field is rebuilt from
-// the scenario file (~scenario), the path from the navigation node's own parameters and the
-// workspace and retries from the harvest node's.
+// (0 = the harvest finished and picked bolls; the targets are printed, met or not).
+// Core: cotton_rover::demo::HarvestDemo.  The field is rebuilt from the scenario file
+// (~scenario), the path from the navigation node's own parameters and the workspace and retries
+// from the harvest node's.
 #include <nav_msgs/Odometry.h>
 #include <ros/package.h>
 #include <ros/ros.h>

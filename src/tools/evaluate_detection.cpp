@@ -11,7 +11,8 @@
 // normalised); prints precision and recall at the threshold, mAP@0.5 (VOC all-point, IoU 0.5)
 // and the mean wall time of Detector::detect() per image.  --ignore DIR: "difficult" boxes in the
 // same format (render_dataset's ignore/: real bolls the labelling rule does not require); a
-// detection on one is neither a true nor a false positive (VOC difficult, COCO ignore).
+// detection on one is neither a true nor a false positive (VOC difficult, COCO ignore).  Default:
+// the ignore/ beside the labels directory when it exists; --ignore none counts strictly.
 // Stereo mode: renders stereo pairs of a scenario's field (seed S, never used for training) from
 // poses along the first row, runs BollPerception, matches its bolls to the renderer's labels
 // and prints the 3-D error of the located centroids [m] (median, mean, p90) and the share of
@@ -66,13 +67,15 @@ struct Options {
 int usage(const std::string& error) {
   if (!error.empty()) std::cerr << "evaluate_detection: " << error << "\n";
   std::cerr
-      << "usage: evaluate_detection --images DIR --labels DIR [--ignore DIR] [--model PREFIX]\n"
+      << "usage: evaluate_detection --images DIR --labels DIR [--ignore DIR|none] [--model PREFIX]\n"
          "           [--config YAML] [--json OUT] [--threshold T] [--threads N]\n"
          "       evaluate_detection --stereo [--scenario YAML] [--frames N] [--seed S]\n"
          "           [--model PREFIX] [--config YAML] [--boxes detector|labels|visible]\n"
          "           [--boll-radius R] [--json OUT] [--threads N] [--verbose] [--debug-dir DIR]\n"
          "  PREFIX: PREFIX.cfg, PREFIX.weights, PREFIX.names (default: the config's model,\n"
-         "  config/models/boll_tiny).  Relative paths are relative to the package directory.\n";
+         "  config/models/boll_tiny).  Relative paths are relative to the package directory.\n"
+         "  --ignore: \"difficult\" boxes (YOLO txt), counted neither way; default the ignore/\n"
+         "  beside the labels directory when it exists (render_dataset), none = strict.\n";
   return 2;
 }
 
@@ -440,5 +443,16 @@ int main(int argc, char** argv) {
   if (o.frames < 1 || o.frames > 100000) return usage("--frames must be in [1, 100000]");
   if (o.stereo) return runStereo(o);
   if (o.images.empty() || o.labels.empty()) return usage("--images and --labels are required (or --stereo)");
+  // render_dataset's layout DIR/{images,labels,ignore}: the difficult boxes beside the labels are
+  // used unless --ignore names others or is "none" (strict: every unmatched detection is false).
+  if (o.ignore.empty()) {
+    std::string labels = o.labels;
+    while (labels.size() > 1 && labels.back() == '/') labels.pop_back();
+    const size_t slash = labels.find_last_of('/');
+    const std::string sibling = (slash == std::string::npos ? std::string(".") : labels.substr(0, slash)) + "/ignore";
+    if (tools::exists(sibling)) o.ignore = sibling;
+  } else if (o.ignore == "none") {
+    o.ignore.clear();
+  }
   return runImages(o);
 }

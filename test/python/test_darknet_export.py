@@ -162,8 +162,9 @@ class DarknetExportTest(unittest.TestCase):
         self.assertEqual(strict.at(0.5)[3], 2)
 
     def test_soft_targets(self):
-        # 0.5 at the labelling rule's 40 % visible share, 0 and 1 at the band's ends.
-        np.testing.assert_allclose(data.soft_target([0.0, 0.2, 0.4, 0.6, 1.0]), [0, 0, 0.5, 1, 1])
+        # 1 from the labelling rule's 40 % visible share, 0 below 10 %, linear between.
+        np.testing.assert_allclose(data.soft_target([0.0, 0.1, 0.25, 0.4, 1.0]), [0, 0, 0.5, 1, 1])
+        np.testing.assert_allclose(data.soft_target([0.4], (0.2, 0.6)), [0.5])
 
     def test_bad_labels_skipped(self):
         path = os.path.join(self.tmp.name, "l.txt")
