@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -52,6 +53,8 @@ class LookState : public HState {
     const bool finished = ns == NavState::kFinished;
     const bool can_creep = ns == NavState::kPaused || ns == NavState::kCreepDone;  // not from IDLE
     const bool pending = c.memory.verificationPending();
+    const double room_ahead = c.in.nav.path_length > 0.0 ? c.in.nav.path_length - c.progress()
+                                                         : std::numeric_limits<double>::infinity();
     // Leaving by FOLLOW or finishing waits for the last verdict (a retry would need the rover
     // here); short creeps go on while it is verified.
     if (finished && pending) return std::nullopt;
@@ -69,6 +72,15 @@ class LookState : public HState {
       if (!level && x < -p.max_creep_back) {
         c.memory.markSkipped(r->id);
         c.event(HarvestEvent::kBollSkipped, r->id, "boll " + std::to_string(r->id) + " skipped: " + mm(-x) + " m behind");
+        continue;
+      }
+      // Past the path's end the progress stops growing (the projection onto the path clamps),
+      // so a creep towards such a boll moves the rover while its relative position stays: it
+      // could never come level.
+      if (!level && x > room_ahead + p.along_tolerance) {
+        c.memory.markSkipped(r->id);
+        c.event(HarvestEvent::kBollSkipped, r->id,
+                "boll " + std::to_string(r->id) + " skipped: " + mm(x - room_ahead) + " m beyond the path's end");
         continue;
       }
       if (!level && finished) {  // navigation cannot creep after FINISHED

@@ -1,9 +1,13 @@
 """Darknet export of the boll detector: a small random model written as .cfg/.weights loads in
 OpenCV DNN and gives the torch model's decoded outputs; the weights round-trip; the letterbox
-matches the C++ Detector's geometry; augmented boxes follow the image; bad labels are skipped.
+matches the C++ Detector's geometry; augmented boxes follow the image; bad labels are skipped;
+graded objectness targets; difficult boxes are counted neither way.
 
-  /usr/bin/python3 -m unittest test/python/test_darknet_export.py
   /usr/bin/python3 test/python/test_darknet_export.py
+  /usr/bin/python3 -m unittest discover -s test/python -p 'test_*.py'
+
+(`python3 -m unittest test/python/test_darknet_export.py` from the repository root imports
+Python's own `test` package instead.)
 """
 
 import os

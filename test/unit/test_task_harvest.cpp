@@ -191,6 +191,20 @@ TEST(TaskHarvest, OutOfReachIsSkippedNotChased) {
   EXPECT_EQ(l.last.status.bolls_attempted, 0u);
 }
 
+// A boll in view beyond the path's end is never crept to: on the rover the path progress stops
+// at the end, so the boll would stay ahead however far the rover crept (an endless loop).
+TEST(TaskHarvest, BollBeyondThePathsEndIsSkippedNotCreptTo) {
+  FakeWorldParams wp;
+  wp.path_length = 1.0;
+  Loop l(HarvestParams(), wp);
+  l.world.bolls = {boll(1, 0.9, 0.30, 0.60), boll(2, 1.3, 0.30, 0.60)};
+  l.startHarvest();
+  ASSERT_TRUE(l.runUntilState("FINISHED", 60.0));
+  EXPECT_EQ(l.count(HarvestEvent::kBollSkipped), 1);
+  EXPECT_EQ(l.last.status.bolls_attempted, 1u);
+  EXPECT_LE(l.world.s, 1.0 + HarvestParams().along_tolerance) << "the rover crept past the path's end";
+}
+
 TEST(TaskHarvest, FailedTwiceIsNotChasedAgain) {
   FakeWorldParams wp;
   wp.path_length = 1.0;
