@@ -188,12 +188,13 @@ def train(args, samples, model):
     return ema.model.eval(), time.time() - t0
 
 
-def write_conf(prefix, conf):
-    """Record the chosen confidence in the exported cfg's header comment."""
-    with open(prefix + ".cfg") as f:
-        text = f.read()
-    with open(prefix + ".cfg", "w") as f:
-        f.write(text.replace("recommended confidence ??", "recommended confidence %.2f" % conf))
+def cfg_comment(names, conf, nms):
+    """The exported cfg's header comment: the input convention and the operating point."""
+    return ("cotton_rover boll detector (scripts/train_detector.py, docs/detection_training.md)\n"
+            "input: BGR frame letterboxed to width x height (uniform scale, centred grey-127 padding,\n"
+            "INTER_AREA when shrinking), blobFromImage(1/255, swapRB=true): RGB 0..1\n"
+            "classes: %s; recommended confidence %s, NMS IoU %.2f" % (
+                ",".join(names), "??" if conf is None else "%.2f" % conf, nms))
 
 
 # ------------------------------------------------------------------------------------ checks
@@ -228,27 +229,23 @@ def choose_confidence(ev, min_precision):
     """The operating point on a validation set: the lowest confidence of CONF_GRID whose precision
     is at least `min_precision` (a harvester wants every boll it can get at a bounded false-positive
     rate); the best-F1 one when none reaches it.  Returns (confidence, precision, recall, rule)."""
-    for th in CONF_GRID:
-        p, r = ev.at(th)[:2]
+    points = [(th,) + ev.at(th)[:2] for th in CONF_GRID]
+    for th, p, r in points:
         if p >= min_precision:
             return th, p, r, "lowest with precision >= %.2f" % min_precision
-    best = None
-    for th in CONF_GRID:
-        p, r = ev.at(th)[:2]
-        f1 = 2 * p * r / max(p + r, 1e-9)
-        if best is None or f1 >= best[0] - 1e-12:
-            best = (f1, th, p, r)
-    return best[1], best[2], best[3], "best F1 (no confidence reaches precision %.2f)" % min_precision
+    # Best F1; ties go to the higher confidence.
+    th, p, r = max(reversed(points), key=lambda t: 2 * t[1] * t[2] / max(t[1] + t[2], 1e-9))
+    return th, p, r, "best F1 (no confidence reaches precision %.2f)" % min_precision
 
 
-def evaluate(prefix, eval_set, nms_iou, details=False):
+def evaluate(prefix, eval_set, nms_iou):
     det = darknet.CvDetector(prefix)
     ev = metrics.Evaluator(0.5)
-    for stem, bgr, labels, ignore in eval_set:
+    for _, bgr, labels, ignore in eval_set:
         rows, geom = det.forward_image(bgr)
         boxes, scores, cls = metrics.rows_to_detections(rows, geom, min_score=0.01)
         keep = metrics.nms(boxes, scores, cls, nms_iou)
-        ev.add(stem, boxes[keep], scores[keep], labels[:, 1:5], ignore[:, 1:5], keep_details=details)
+        ev.add(boxes[keep], scores[keep], labels[:, 1:5], ignore[:, 1:5])
     return ev
 
 
@@ -383,12 +380,8 @@ def main(argv=None):
 
     log("== export")
     os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
-    comment = ("cotton_rover boll detector (scripts/train_detector.py, docs/detection_training.md)\n"
-               "input: BGR frame letterboxed to width x height (uniform scale, centred grey-127 padding,\n"
-               "INTER_AREA when shrinking), blobFromImage(1/255, swapRB=true): RGB 0..1\n"
-               "classes: %s; recommended confidence %s, NMS IoU %.2f" % (
-                   ",".join(names), "??" if args.conf is None else "%.2f" % args.conf, args.nms))
-    darknet.export(model, args.out, names, comment=comment, seen=len(samples) * args.crops_per_image * args.epochs)
+    darknet.export(model, args.out, names, comment=cfg_comment(names, args.conf, args.nms),
+                   seen=len(samples) * args.crops_per_image * args.epochs)
     diff = verify_export(model, args.out, eval_set)
     size_kb = os.path.getsize(args.out + ".weights") / 1024.0
     log("  %s.cfg / .weights (%.0f KB) / .names; OpenCV vs torch max |diff| %.2e" % (args.out, size_kb, diff))
@@ -407,7 +400,8 @@ def main(argv=None):
         else:
             args.conf = 0.5
             log("== confidence threshold 0.50 (no validation set: --val-data DIR chooses one)")
-        write_conf(args.out, args.conf)
+        with open(args.out + ".cfg", "w") as f:  # the header now names the chosen confidence
+            f.write(darknet.cfg_text(model, cfg_comment(names, args.conf, args.nms)))
 
     n_ign = sum(len(i) for _, _, _, i in eval_set)
     log("== held-out evaluation (OpenCV DNN, IoU 0.5, NMS %.2f; %d difficult boxes counted neither way)"

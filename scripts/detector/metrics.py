@@ -92,21 +92,16 @@ class Evaluator:
         self.iou = iou_threshold
         self.scores, self.tp, self.n_gt = [], [], 0
         self.ignored_scores = []  # detections left out on difficult boxes
-        self.per_image = []  # (stem, detections, labels, tp, gt_match)
 
-    def add(self, stem, det_boxes, det_scores, gt_boxes, ignore_boxes=None, keep_details=False):
-        tp, gm = match(det_boxes, det_scores, gt_boxes, self.iou)
+    def add(self, det_boxes, det_scores, gt_boxes, ignore_boxes=None):
+        tp, _ = match(det_boxes, det_scores, gt_boxes, self.iou)
         if ignore_boxes is not None and len(ignore_boxes) and len(det_boxes):
             on_difficult = ~tp & (iou_matrix(det_boxes, ignore_boxes).max(1) >= self.iou)
-            keep = ~on_difficult
             self.ignored_scores.append(np.asarray(det_scores)[on_difficult])
-            det_boxes, det_scores, tp = det_boxes[keep], det_scores[keep], tp[keep]
-            gm = np.where(gm >= 0, np.cumsum(keep)[np.maximum(gm, 0)] - 1, -1)
+            det_scores, tp = det_scores[~on_difficult], tp[~on_difficult]
         self.scores.append(det_scores)
         self.tp.append(tp)
         self.n_gt += len(gt_boxes)
-        if keep_details:
-            self.per_image.append((stem, det_boxes, det_scores, gt_boxes, tp, gm))
 
     def at(self, threshold):
         """(precision, recall, tp, fp, fn) counting detections scoring >= threshold.  Matching

@@ -19,7 +19,7 @@
 // visible open bolls located within 2 cm.  `--boxes labels|visible` feeds the renderer's boxes
 // (full circle / visible part) instead of the detector's, to measure the stereo alone.
 // stereo/boll_radius is the config's (the renderer draws an open boll's lint a third of its
-// diameter above the centroid); --boll-radius R overrides it.
+// diameter from the centroid towards the left camera); --boll-radius R overrides it.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -162,7 +162,6 @@ std::string num(double v) {
   s << v;
   return s.str();
 }
-std::string str(const std::string& v) { return "\"" + v + "\""; }
 
 // ------------------------------------------------------------------------------- images mode
 int runImages(const Options& o) {
@@ -226,7 +225,7 @@ int runImages(const Options& o) {
                      {"threads", std::to_string(cv::getNumThreads())},
                      {"input_width", std::to_string(det->inputSize().width)},
                      {"input_height", std::to_string(det->inputSize().height)},
-                     {"resize_mode", str(params.detector.resize_mode)}});
+                     {"resize_mode", tools::jsonString(params.detector.resize_mode)}});
   return 0;
 }
 
@@ -234,8 +233,9 @@ int runImages(const Options& o) {
 int runStereo(const Options& o) {
   BollPerceptionParams params;
   if (!loadConfig(o, params)) return 1;
-  // The renderer draws an open boll's lint a third of its diameter above the centroid, as
-  // config/boll_detector.yaml's stereo/boll_radius assumes; --boll-radius overrides it.
+  // The renderer draws an open boll's lint a third of its diameter from the centroid towards the
+  // left camera, as config/boll_detector.yaml's stereo/boll_radius assumes; --boll-radius
+  // overrides it.
   sim::WorldParams world;
   try {
     const auto errors = sim::loadScenarioFile(resolvePath(o.scenario, kPackageDir), world);
@@ -395,7 +395,7 @@ int runStereo(const Options& o) {
                      {"stereo_valid", std::to_string(stereo_valid)}, {"truths", std::to_string(truths)},
                      {"detections", std::to_string(detections)}, {"within_2cm", num(share_2cm)},
                      {"recall_2cm", num(recall_2cm)}, {"ids_per_boll", num(ids_per_boll)},
-                     {"ms_per_frame", num(ms)}, {"boxes", str(o.boxes)},
+                     {"ms_per_frame", num(ms)}, {"boxes", tools::jsonString(o.boxes)},
                      {"boll_radius", num(params.stereo.boll_radius)}, {"seed", std::to_string(o.seed)}});
   return 0;
 }
@@ -446,10 +446,7 @@ int main(int argc, char** argv) {
   // render_dataset's layout DIR/{images,labels,ignore}: the difficult boxes beside the labels are
   // used unless --ignore names others or is "none" (strict: every unmatched detection is false).
   if (o.ignore.empty()) {
-    std::string labels = o.labels;
-    while (labels.size() > 1 && labels.back() == '/') labels.pop_back();
-    const size_t slash = labels.find_last_of('/');
-    const std::string sibling = (slash == std::string::npos ? std::string(".") : labels.substr(0, slash)) + "/ignore";
+    const std::string sibling = tools::dirName(o.labels) + "/ignore";
     if (tools::exists(sibling)) o.ignore = sibling;
   } else if (o.ignore == "none") {
     o.ignore.clear();

@@ -58,10 +58,7 @@ int usage(const std::string& error) {
 }
 
 std::string packageDir(const std::string& config_file) {
-  // config/<x>.yaml -> the package directory
-  const size_t slash = config_file.find_last_of('/');
-  const std::string dir = slash == std::string::npos ? "." : config_file.substr(0, slash);
-  return dir + "/..";
+  return cotton_rover::tools::dirName(config_file) + "/..";  // config/<x>.yaml -> the package directory
 }
 
 /// Load `file` into `params` with the overrides of `prefix`; appends problems to `errors`.

@@ -34,6 +34,7 @@ namespace {
 
 using cotton_rover::tools::exists;
 using cotton_rover::tools::defaultFile;
+using cotton_rover::tools::dirName;
 using cotton_rover::tools::jsonString;
 
 int usage(const std::string& error) {
@@ -55,11 +56,6 @@ int usage(const std::string& error) {
          "  --table     table2 (default): one run, the paper's Table 2 layout;\n"
          "              prelim: the paper's preliminary experiment, one row per case\n";
   return 2;
-}
-
-std::string dirName(const std::string& f) {
-  const size_t slash = f.find_last_of('/');
-  return slash == std::string::npos ? "." : f.substr(0, slash);
 }
 
 /// Everything one run needs, loaded with the overrides.

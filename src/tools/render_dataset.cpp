@@ -451,7 +451,7 @@ int main(int argc, char** argv) {
     const int W = s.camera.width, H = s.camera.height;
     std::vector<Candidate> cands(labels.size());
     for (size_t k = 0; k < labels.size(); ++k) cands[k].label = labels[k];
-    measureVisibility(field, renderer, base * cs::opticalInBase(s.camera, false), o.see_through, cands);
+    measureVisibility(field, renderer, left_in_map, o.see_through, cands);
     applyRule(cands, W, H, o.min_visible, o.min_size * W / 1280.0, o.max_overlap);
     std::ofstream lab(o.out + "/labels/" + stem + ".txt");
     std::ofstream ign(o.out + "/ignore/" + stem + ".txt");

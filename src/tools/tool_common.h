@@ -1,6 +1,7 @@
 #pragma once
 // Small helpers shared by the offline tools in src/tools/ (evaluate_*, benchmark_*,
-// render_dataset): files, default paths, JSON strings, wall time for progress reports.
+// render_dataset): files, directories, default paths, JSON strings, wall time for progress
+// reports.
 #include <sys/stat.h>
 
 #include <chrono>
@@ -13,6 +14,13 @@ namespace tools {
 inline bool exists(const std::string& f) {
   struct stat st;
   return stat(f.c_str(), &st) == 0;
+}
+
+/// The directory part of a path ("." when it has none); trailing slashes are not part of the name.
+inline std::string dirName(std::string f) {
+  while (f.size() > 1 && f.back() == '/') f.pop_back();
+  const size_t slash = f.find_last_of('/');
+  return slash == std::string::npos ? "." : f.substr(0, slash);
 }
 
 /// A default relative to the working directory, else to the source tree.

@@ -157,12 +157,12 @@ class DarknetExportTest(unittest.TestCase):
         dets = np.array([[0.0, 0.0, 20.0, 20.0], [101.0, 0.0, 121.0, 20.0], [300.0, 0.0, 320.0, 20.0]])
         scores = np.array([0.9, 0.8, 0.7])
         ev = metrics.Evaluator()
-        ev.add("a", dets, scores, truth, difficult)
+        ev.add(dets, scores, truth, difficult)
         p, r, tp, fp, fn = ev.at(0.5)
         self.assertEqual((tp, fp, fn), (1, 1, 0))
         self.assertEqual(ev.ignored(0.5), 1)
         strict = metrics.Evaluator()
-        strict.add("a", dets, scores, truth)
+        strict.add(dets, scores, truth)
         self.assertEqual(strict.at(0.5)[3], 2)
 
     def test_soft_targets(self):
