@@ -185,6 +185,7 @@ add_library(${PROJECT_NAME}_perception
   src/perception/nms.cpp
   src/perception/stereo.cpp
   src/perception/tracker.cpp
+  src/perception/yolo_labels.cpp
 )
 target_link_libraries(${PROJECT_NAME}_perception ${PROJECT_NAME}_common ${OpenCV_LIBS})
 
@@ -223,8 +224,9 @@ target_link_libraries(evaluate_harvest ${PROJECT_NAME}_config ${PROJECT_NAME}_ev
 target_compile_definitions(evaluate_harvest PRIVATE
   COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# scripts/evaluate detection: precision / recall / mAP@0.5 on labelled images; stereo 3-D error
-add_executable(evaluate_detection src/tools/evaluate_detection.cpp)
+# scripts/evaluate detection: precision / recall / mAP on labelled images; stereo 3-D error
+add_executable(evaluate_detection src/tools/evaluate_detection.cpp
+  src/tools/evaluate_detection_images.cpp)
 target_link_libraries(evaluate_detection ${PROJECT_NAME}_config ${PROJECT_NAME}_perception
   ${PROJECT_NAME}_sim)
 target_compile_definitions(evaluate_detection PRIVATE
@@ -445,6 +447,7 @@ if(CATKIN_ENABLE_TESTING)
 
   catkin_add_gtest(test_perception
     test/unit/test_perception_detector.cpp
+    test/unit/test_perception_labels.cpp
     test/unit/test_perception_letterbox.cpp
     test/unit/test_perception_metrics.cpp
     test/unit/test_perception_nms.cpp

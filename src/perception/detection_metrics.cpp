@@ -1,4 +1,4 @@
-// Precision, recall and VOC all-point AP@0.5 (see detection_metrics.h).
+// Precision, recall and VOC all-point AP at an IoU threshold (see detection_metrics.h).
 #include "cotton_rover/perception/detection_metrics.h"
 
 #include <algorithm>
@@ -84,51 +84,78 @@ double averagePrecision(const std::vector<double>& recall, const std::vector<dou
   return ap;
 }
 
-DetectionMetrics evaluateDetections(const std::vector<ImageDetections>& images, double threshold,
-                                    double iou_threshold) {
+DetectionMetrics evaluateDetections(const std::vector<ImageDetections>& images,
+                                    const DetectionEvalOptions& options) {
   DetectionMetrics m;
   m.images = static_cast<int>(images.size());
-  std::map<int, int> truths_per_class;
+  m.confidence_threshold = options.confidence_threshold;
+  m.iou_threshold = options.iou_threshold;
+  const auto evaluated = [&](int cls) { return options.classes.empty() || options.classes.count(cls) > 0; };
   std::set<int> classes;
   for (const auto& im : images) {
-    for (size_t k = 0; k < im.truth.size(); ++k) ++truths_per_class[truthClass(im, k)];
-    for (const auto& d : im.detections) classes.insert(d.class_id);
-    m.truths += static_cast<int>(im.truth.size());
+    for (size_t k = 0; k < im.truth.size(); ++k) {
+      const int cls = truthClass(im, k);
+      if (evaluated(cls)) {
+        ++m.per_class[cls].truths;
+        classes.insert(cls);
+      } else {
+        ++m.excluded_truths[cls];
+      }
+    }
+    for (const auto& d : im.detections) {
+      if (evaluated(d.class_id)) classes.insert(d.class_id);
+      else ++m.excluded_detections;
+    }
   }
-  for (const auto& kv : truths_per_class) classes.insert(kv.first);
 
   double ap_sum = 0.0;
   int ap_classes = 0;
   for (const int cls : classes) {
-    const int n_truth = truths_per_class.count(cls) ? truths_per_class[cls] : 0;
+    ClassMetrics& c = m.per_class[cls];
     // Precision / recall at the threshold (matching only among detections above it).
-    for (const auto& [score, tp] : matchClass(images, cls, iou_threshold, threshold, &m.ignored)) {
+    for (const auto& [score, tp] :
+         matchClass(images, cls, options.iou_threshold, options.confidence_threshold, &c.ignored)) {
       (void)score;
-      ++m.detections;
-      if (tp) ++m.true_positives;
-      else ++m.false_positives;
+      ++c.detections;
+      if (tp) ++c.true_positives;
+      else ++c.false_positives;
     }
-    if (n_truth == 0) continue;
+    c.precision = c.detections ? static_cast<double>(c.true_positives) / c.detections : 0.0;
+    c.recall = c.truths ? static_cast<double>(c.true_positives) / c.truths : 0.0;
+    m.truths += c.truths;
+    m.detections += c.detections;
+    m.true_positives += c.true_positives;
+    m.false_positives += c.false_positives;
+    m.ignored += c.ignored;
+    if (c.truths == 0) continue;
     // AP over every detection.
-    const auto all = matchClass(images, cls, iou_threshold, -1e30);
+    const auto all = matchClass(images, cls, options.iou_threshold, -1e30);
     std::vector<double> rec, prec;
     int tp = 0, fp = 0;
     for (const auto& [score, is_tp] : all) {
       (void)score;
       if (is_tp) ++tp;
       else ++fp;
-      rec.push_back(static_cast<double>(tp) / n_truth);
+      rec.push_back(static_cast<double>(tp) / c.truths);
       prec.push_back(static_cast<double>(tp) / (tp + fp));
     }
-    const double ap = averagePrecision(rec, prec);
-    m.ap50[cls] = ap;
-    ap_sum += ap;
+    c.ap = averagePrecision(rec, prec);
+    ap_sum += c.ap;
     ++ap_classes;
   }
   m.precision = m.detections ? static_cast<double>(m.true_positives) / m.detections : 0.0;
   m.recall = m.truths ? static_cast<double>(m.true_positives) / m.truths : 0.0;
-  m.map50 = ap_classes ? ap_sum / ap_classes : 0.0;
+  m.map = ap_classes ? ap_sum / ap_classes : 0.0;
+  m.ap = m.map;
   return m;
+}
+
+DetectionMetrics evaluateDetections(const std::vector<ImageDetections>& images, double threshold,
+                                    double iou_threshold) {
+  DetectionEvalOptions options;
+  options.confidence_threshold = threshold;
+  options.iou_threshold = iou_threshold;
+  return evaluateDetections(images, options);
 }
 
 }  // namespace perception

@@ -1,18 +1,23 @@
 // evaluate detection: the boll detector on labelled images, or the whole perception pipeline on
 // simulator stereo pairs against the true boll centroids.  No roscore.
 //
-//   evaluate_detection --images DIR --labels DIR [--ignore DIR] [--model PREFIX] [--config YAML]
-//       [--json OUT] [--threshold T] [--threads N]
+//   evaluate_detection --images DIR [--labels DIR] | --data DIR   [--ignore DIR|none]
+//       [--config YAML] [--model PREFIX] [--threshold T] [--nms T] [--iou T] [--classes LIST]
+//       [--save DIR] [--json OUT] [--threads N]
 //   evaluate_detection --stereo [--scenario YAML] [--frames N] [--seed S] [--model PREFIX]
 //       [--config YAML] [--boxes detector|labels|visible] [--boll-radius R] [--json OUT]
 //       [--threads N] [--verbose] [--debug-dir DIR]
 //
-// Images mode: DIR/*.png|jpg with YOLO labels (LABELS/<stem>.txt: "class cx cy w h",
-// normalised); prints precision and recall at the threshold, mAP@0.5 (VOC all-point, IoU 0.5)
-// and the mean wall time of Detector::detect() per image.  --ignore DIR: "difficult" boxes in the
-// same format (render_dataset's ignore/: real bolls the labelling rule does not require); a
-// detection on one is neither a true nor a false positive (VOC difficult, COCO ignore).  Default:
-// the ignore/ beside the labels directory when it exists; --ignore none counts strictly.
+// Images mode (src/tools/evaluate_detection_images.cpp): DIR/*.png|jpg with YOLO labels
+// (LABELS/<stem>.txt, box lines "class cx cy w h" or segmentation polygons "class x1 y1 ... xn
+// yn", normalised; perception/yolo_labels.h); prints the conditions (config, model, confidence,
+// NMS, IoU, images) and then precision and recall at the confidence, mAP@IoU (VOC all-point)
+// and the mean wall time of Detector::detect() per image; per class when the model has several.
+// Only the model's classes (its .names) are evaluated, or those of --classes; label boxes of
+// other classes are excluded and counted.  --ignore DIR: "difficult" boxes in the same format
+// (render_dataset's ignore/: real bolls the labelling rule does not require); a detection on one
+// is neither a true nor a false positive (VOC difficult, COCO ignore).  Default: the ignore/
+// beside the labels directory when it exists; --ignore none counts strictly.
 // Stereo mode: renders stereo pairs of a scenario's field (seed S, never used for training) from
 // poses along the first row, runs BollPerception, matches its bolls to the renderer's labels
 // and prints the 3-D error of the located centroids [m] (median, mean, p90) and the share of
@@ -24,7 +29,6 @@
 #include <chrono>
 #include <cstdio>
 #include <cmath>
-#include <dirent.h>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -37,6 +41,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "evaluate_detection.h"
 #include "tool_common.h"
 #include "cotton_rover/common/yaml_param_reader.h"
 #include "cotton_rover/perception/boll_perception.h"
@@ -54,66 +59,32 @@ namespace {
 using cotton_rover::tools::msSince;
 
 const std::string kPackageDir = COTTON_ROVER_SOURCE_DIR;
-
-struct Options {
-  std::string images, labels, ignore, model, config = "config/boll_detector.yaml", json, debug_dir;
-  std::string scenario = "config/scenarios/paper_picking.yaml", boxes = "detector";
-  double threshold = NAN, boll_radius = NAN;
-  int threads = 0, frames = 40;
-  uint64_t seed = 777001;
-  bool stereo = false, verbose = false;
-};
+using Options = tools::EvalOptions;
 
 int usage(const std::string& error) {
   if (!error.empty()) std::cerr << "evaluate_detection: " << error << "\n";
   std::cerr
-      << "usage: evaluate_detection --images DIR --labels DIR [--ignore DIR|none] [--model PREFIX]\n"
-         "           [--config YAML] [--json OUT] [--threshold T] [--threads N]\n"
+      << "usage: evaluate_detection --images DIR [--labels DIR] | --data DIR  [--ignore DIR|none]\n"
+         "           [--config YAML] [--model PREFIX] [--threshold T] [--nms T] [--iou T]\n"
+         "           [--classes LIST] [--save DIR] [--json OUT] [--threads N]\n"
          "       evaluate_detection --stereo [--scenario YAML] [--frames N] [--seed S]\n"
          "           [--model PREFIX] [--config YAML] [--boxes detector|labels|visible]\n"
          "           [--boll-radius R] [--json OUT] [--threads N] [--verbose] [--debug-dir DIR]\n"
-         "  PREFIX: PREFIX.cfg, PREFIX.weights, PREFIX.names (default: the config's model,\n"
-         "  config/models/boll_tiny).  Relative paths are relative to the package directory.\n"
+         "  --config: detector parameters (default config/boll_detector.yaml): the model\n"
+         "  (detector/model_cfg, model_weights, class_names), confidence_threshold, nms_threshold,\n"
+         "  input size, resize mode, classes; --model PREFIX (PREFIX.cfg, .weights, .names),\n"
+         "  --threshold and --nms override them.  Relative paths: from the working directory\n"
+         "  when they exist there, else from the package directory.\n"
+         "  --images DIR: the images; labels in --labels DIR (YOLO txt: box or polygon lines);\n"
+         "  without --labels, DIR may be a YOLO set root (DIR/images, DIR/labels) or its images/\n"
+         "  (labels/ beside it).  --data DIR = --images DIR/images --labels DIR/labels.\n"
+         "  --iou T: IoU of a match (default 0.5).  --classes 0,2: evaluate these class ids only\n"
+         "  (default: every class of the model); other label boxes are excluded and counted.\n"
          "  --ignore: \"difficult\" boxes (YOLO txt), counted neither way; default the ignore/\n"
-         "  beside the labels directory when it exists (render_dataset), none = strict.\n";
+         "  beside the labels directory when it exists (render_dataset), none = strict.\n"
+         "  --save DIR: DIR/<stem>.jpg per image: detections green with score, labels blue,\n"
+         "  labels of classes not evaluated grey dashed, difficult boxes yellow.\n";
   return 2;
-}
-
-bool hasExtension(const std::string& name, const std::vector<std::string>& exts) {
-  std::string lower = name;
-  std::transform(lower.begin(), lower.end(), lower.begin(), ::tolower);
-  for (const auto& e : exts)
-    if (lower.size() > e.size() && lower.compare(lower.size() - e.size(), e.size(), e) == 0) return true;
-  return false;
-}
-
-std::vector<std::string> listImages(const std::string& dir) {
-  std::vector<std::string> out;
-  if (DIR* d = opendir(dir.c_str())) {
-    while (dirent* e = readdir(d))
-      if (hasExtension(e->d_name, {".png", ".jpg", ".jpeg"})) out.push_back(e->d_name);
-    closedir(d);
-  }
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
-/// YOLO label file -> boxes in pixels; false when the file is missing.
-bool readLabels(const std::string& path, cv::Size size, std::vector<cv::Rect2d>& boxes,
-                std::vector<int>& classes) {
-  std::ifstream in(path);
-  if (!in) return false;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream s(line);
-    int c;
-    double cx, cy, w, h;
-    if (!(s >> c >> cx >> cy >> w >> h)) continue;
-    boxes.emplace_back((cx - 0.5 * w) * size.width, (cy - 0.5 * h) * size.height, w * size.width,
-                       h * size.height);
-    classes.push_back(c);
-  }
-  return true;
 }
 
 /// Nearest-rank percentile of sorted values.
@@ -123,24 +94,41 @@ double percentile(const std::vector<double>& sorted, double q) {
   return sorted[std::min(sorted.size() - 1, k == 0 ? 0 : k - 1)];
 }
 
-bool loadConfig(const Options& o, BollPerceptionParams& params) {
+}  // namespace
+
+namespace cotton_rover {
+namespace tools {
+
+std::string userPath(const std::string& path) {
+  if (path.empty() || path.front() == '/' || exists(path)) return path;
+  return resolvePath(path, kPackageDir);
+}
+
+bool loadConfig(const EvalOptions& o, BollPerceptionParams& params, std::string* config_path) {
+  const std::string file = userPath(o.config);
+  if (config_path) *config_path = file;
   try {
-    const auto reader = common::YamlParamReader::fromFile(resolvePath(o.config, kPackageDir));
+    const auto reader = common::YamlParamReader::fromFile(file);
     const auto errors = common::loadParams(reader, params);
     if (!errors.empty()) {
-      std::cerr << "evaluate_detection: bad config " << o.config << ":\n" << common::joinErrors(errors) << "\n";
+      std::cerr << "evaluate_detection: bad config " << file << ":\n" << common::joinErrors(errors) << "\n";
       return false;
     }
   } catch (const std::exception& e) {
     std::cerr << "evaluate_detection: " << e.what() << "\n";
     return false;
   }
-  if (!o.model.empty()) {
-    params.detector.model_cfg = o.model + ".cfg";
-    params.detector.model_weights = o.model + ".weights";
-    params.detector.class_names = o.model + ".names";
-  }
+  // The config's model paths are relative to the package directory (as the node reads them);
+  // a --model prefix from the command line is the user's path.
   params.detector = resolveModelPaths(params.detector, kPackageDir);
+  if (!o.model.empty()) {
+    const std::string prefix = exists(o.model + ".cfg") ? o.model : userPath(o.model);
+    params.detector.model_cfg = prefix + ".cfg";
+    params.detector.model_weights = prefix + ".weights";
+    params.detector.class_names = exists(prefix + ".names") ? prefix + ".names" : "";
+  }
+  if (std::isfinite(o.threshold)) params.detector.confidence_threshold = o.threshold;
+  if (std::isfinite(o.nms)) params.detector.nms_threshold = o.nms;
   if (std::isfinite(o.boll_radius)) params.stereo.boll_radius = o.boll_radius;
   return true;
 }
@@ -163,71 +151,15 @@ std::string num(double v) {
   return s.str();
 }
 
-// ------------------------------------------------------------------------------- images mode
-int runImages(const Options& o) {
-  BollPerceptionParams params;
-  if (!loadConfig(o, params)) return 1;
-  const double threshold = std::isfinite(o.threshold) ? o.threshold : params.detector.confidence_threshold;
-  std::unique_ptr<Detector> det;
-  try {
-    det.reset(new Detector(params.detector));
-  } catch (const std::exception& e) {
-    std::cerr << "evaluate_detection: " << e.what() << "\n";
-    return 1;
-  }
-  const auto names = listImages(o.images);
-  if (names.empty()) {
-    std::cerr << "evaluate_detection: no .png/.jpg images in " << o.images << "\n";
-    return 1;
-  }
-  std::vector<ImageDetections> all;
-  double total_ms = 0.0;
-  int timed = 0, missing_labels = 0, difficult = 0;
-  const double floor = std::min(threshold, 0.005);  // AP needs the low-scoring boxes too
-  for (size_t i = 0; i < names.size(); ++i) {
-    const cv::Mat img = cv::imread(o.images + "/" + names[i], cv::IMREAD_COLOR);
-    if (img.empty()) {
-      std::cerr << "evaluate_detection: cannot read " << names[i] << ", skipped\n";
-      continue;
-    }
-    ImageDetections im;
-    const std::string stem = names[i].substr(0, names[i].find_last_of('.'));
-    if (!readLabels(o.labels + "/" + stem + ".txt", img.size(), im.truth, im.truth_class)) ++missing_labels;
-    if (!o.ignore.empty()) readLabels(o.ignore + "/" + stem + ".txt", img.size(), im.ignore, im.ignore_class);
-    difficult += static_cast<int>(im.ignore.size());
-    if (i == 0) det->detect(img, floor);  // warm-up: first-frame allocations are not timed
-    const auto t0 = std::chrono::steady_clock::now();
-    im.detections = det->detect(img, floor);
-    total_ms += msSince(t0);
-    ++timed;
-    all.push_back(im);
-  }
-  const DetectionMetrics m = evaluateDetections(all, threshold);
-  const double ms = timed ? total_ms / timed : NAN;
-  std::cout << "images " << m.images << ", ground-truth boxes " << m.truths << ", model "
-            << params.detector.model_cfg << " (" << det->inputSize().width << "x"
-            << det->inputSize().height << ", " << params.detector.resize_mode << ", "
-            << det->backendDescription() << ")\n"
-            << "precision " << m.precision << ", recall " << m.recall << " at confidence " << threshold
-            << " (TP " << m.true_positives << ", FP " << m.false_positives << ")\n";
-  if (!o.ignore.empty())
-    std::cout << "difficult boxes " << difficult << " (" << o.ignore << "): " << m.ignored
-              << " detections on them, counted neither way\n";
-  std::cout << "mAP@0.5 " << m.map50 << "\n"
-            << "ms per frame " << ms << " (mean wall time of detect(), OpenCV threads "
-            << cv::getNumThreads() << ")\n";
-  if (missing_labels) std::cout << missing_labels << " images had no label file (no boll)\n";
-  writeJson(o.json, {{"precision", num(m.precision)}, {"recall", num(m.recall)}, {"map50", num(m.map50)},
-                     {"ms_per_frame", num(ms)}, {"images", std::to_string(m.images)},
-                     {"truths", std::to_string(m.truths)}, {"true_positives", std::to_string(m.true_positives)},
-                     {"false_positives", std::to_string(m.false_positives)}, {"threshold", num(threshold)},
-                     {"difficult", std::to_string(difficult)}, {"ignored", std::to_string(m.ignored)},
-                     {"threads", std::to_string(cv::getNumThreads())},
-                     {"input_width", std::to_string(det->inputSize().width)},
-                     {"input_height", std::to_string(det->inputSize().height)},
-                     {"resize_mode", tools::jsonString(params.detector.resize_mode)}});
-  return 0;
-}
+}  // namespace tools
+}  // namespace cotton_rover
+
+namespace {
+
+using tools::loadConfig;
+using tools::num;
+using tools::userPath;
+using tools::writeJson;
 
 // ------------------------------------------------------------------------------- stereo mode
 int runStereo(const Options& o) {
@@ -238,7 +170,7 @@ int runStereo(const Options& o) {
   // overrides it.
   sim::WorldParams world;
   try {
-    const auto errors = sim::loadScenarioFile(resolvePath(o.scenario, kPackageDir), world);
+    const auto errors = sim::loadScenarioFile(userPath(o.scenario), world);
     if (!errors.empty()) {
       std::cerr << "evaluate_detection: bad scenario " << o.scenario << ":\n"
                 << common::joinErrors(errors) << "\n";
@@ -416,6 +348,9 @@ int main(int argc, char** argv) {
     try {
       if (a == "--images") ok = value(o.images);
       else if (a == "--labels") ok = value(o.labels);
+      else if (a == "--data") ok = value(o.data);
+      else if (a == "--save") ok = value(o.save_dir);
+      else if (a == "--classes") ok = value(o.classes);
       else if (a == "--ignore") ok = value(o.ignore);
       else if (a == "--model") ok = value(o.model);
       else if (a == "--config") ok = value(o.config);
@@ -424,6 +359,8 @@ int main(int argc, char** argv) {
       else if (a == "--boxes") ok = value(o.boxes);
       else if (a == "--debug-dir") ok = value(o.debug_dir);
       else if (a == "--threshold") { ok = value(v); if (ok) o.threshold = std::stod(v); }
+      else if (a == "--nms") { ok = value(v); if (ok) o.nms = std::stod(v); }
+      else if (a == "--iou") { ok = value(v); if (ok) o.iou = std::stod(v); }
       else if (a == "--boll-radius") { ok = value(v); if (ok) o.boll_radius = std::stod(v); }
       else if (a == "--threads") { ok = value(v); if (ok) o.threads = std::stoi(v); }
       else if (a == "--frames") { ok = value(v); if (ok) o.frames = std::stoi(v); }
@@ -442,7 +379,33 @@ int main(int argc, char** argv) {
     return usage("--boxes must be detector, labels or visible");
   if (o.frames < 1 || o.frames > 100000) return usage("--frames must be in [1, 100000]");
   if (o.stereo) return runStereo(o);
-  if (o.images.empty() || o.labels.empty()) return usage("--images and --labels are required (or --stereo)");
+  if (!(o.iou > 0.0 && o.iou <= 1.0)) return usage("--iou must be in (0, 1]");
+  if (std::isfinite(o.threshold) && !(o.threshold >= 0.0 && o.threshold <= 1.0))
+    return usage("--threshold must be in [0, 1]");
+  if (std::isfinite(o.nms) && !(o.nms >= 0.0 && o.nms <= 1.0)) return usage("--nms must be in [0, 1]");
+  // The YOLO layout: --data DIR, or --images naming the set's root or its images/.
+  if (!o.data.empty()) {
+    if (!o.images.empty() || !o.labels.empty()) return usage("--data replaces --images and --labels");
+    o.images = o.data + "/images";
+    o.labels = o.data + "/labels";
+  } else if (!o.images.empty() && o.labels.empty()) {
+    std::string root = o.images;
+    while (root.size() > 1 && root.back() == '/') root.pop_back();
+    if (tools::exists(root + "/images") && tools::exists(root + "/labels")) {
+      o.images = root + "/images";
+      o.labels = root + "/labels";
+    } else if (tools::exists(tools::dirName(root) + "/labels")) {
+      o.labels = tools::dirName(root) + "/labels";
+    }
+  }
+  if (o.images.empty() || o.labels.empty())
+    return usage("--images DIR and --labels DIR (or a YOLO set: --data DIR, with DIR/images and DIR/labels) "
+                 "are required, or --stereo");
+  for (const std::string* dir : {&o.images, &o.labels})
+    if (!tools::exists(*dir)) {
+      std::cerr << "evaluate_detection: no directory " << *dir << "\n";
+      return 1;
+    }
   // render_dataset's layout DIR/{images,labels,ignore}: the difficult boxes beside the labels are
   // used unless --ignore names others or is "none" (strict: every unmatched detection is false).
   if (o.ignore.empty()) {
@@ -451,5 +414,5 @@ int main(int argc, char** argv) {
   } else if (o.ignore == "none") {
     o.ignore.clear();
   }
-  return runImages(o);
+  return tools::runImages(o);
 }

@@ -16,6 +16,15 @@ inline bool exists(const std::string& f) {
   return stat(f.c_str(), &st) == 0;
 }
 
+/// Create `dir` and its missing parents (mode 0755); true when it exists afterwards.
+inline bool makeDirs(const std::string& dir) {
+  for (size_t slash = dir.find('/', 1); slash != std::string::npos; slash = dir.find('/', slash + 1))
+    mkdir(dir.substr(0, slash).c_str(), 0755);
+  mkdir(dir.c_str(), 0755);
+  struct stat st;
+  return stat(dir.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+}
+
 /// The directory part of a path ("." when it has none); trailing slashes are not part of the name.
 inline std::string dirName(std::string f) {
   while (f.size() > 1 && f.back() == '/') f.pop_back();

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <dirent.h>
+#include <fstream>
 #include <functional>
 #include <map>
 #include <set>
@@ -45,6 +46,7 @@ checkers() {
   static const std::map<std::string, std::function<std::vector<std::string>(const std::string&)>>
       table{
           {"boll_detector.yaml", checkFile<cotton_rover::perception::BollDetectorConfig>},
+          {"boll_detector_field.yaml", checkFile<cotton_rover::perception::BollDetectorConfig>},
           {"demo_drive.yaml", checkFile<cotton_rover::demo::DriveDemoParams>},
           {"demo_harvest.yaml", checkFile<cotton_rover::demo::HarvestDemoParams>},
           {"demo_navigation.yaml", checkFile<cotton_rover::demo::NavigationDemoParams>},
@@ -88,6 +90,41 @@ TEST(Configs, EveryShippedConfigLoadsCleanly) {
     const auto errors = check(file);
     EXPECT_TRUE(errors.empty()) << file << ":\n" << cr::joinErrors(errors);
   }
+}
+
+namespace {
+/// The "key: value" lines of a YAML file, comments and blank lines dropped, except those whose
+/// key is in `skip`.
+std::vector<std::string> valueLines(const std::string& file, const std::set<std::string>& skip) {
+  std::ifstream in(kConfigDir + file);
+  std::vector<std::string> out;
+  std::string line;
+  while (std::getline(in, line)) {
+    line = line.substr(0, line.find('#'));
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    if (line.empty()) continue;
+    const size_t b = line.find_first_not_of(' '), colon = line.find(':');
+    if (colon != std::string::npos && skip.count(line.substr(b, colon - b))) continue;
+    out.push_back(line);
+  }
+  return out;
+}
+}  // namespace
+
+TEST(Configs, FieldDetectorConfigDiffersOnlyInModelAndConfidence) {
+  // config/boll_detector_field.yaml (rover.launch) and config/boll_detector.yaml (simulation)
+  // hold the same keys in the same order; only the model and its operating point differ.
+  const std::set<std::string> model_keys{"model_cfg", "model_weights", "class_names", "confidence_threshold"};
+  const auto fast = valueLines("boll_detector.yaml", model_keys);
+  const auto field = valueLines("boll_detector_field.yaml", model_keys);
+  ASSERT_GT(fast.size(), 30u);
+  EXPECT_EQ(fast, field);
+  const auto field_all = valueLines("boll_detector_field.yaml", {});
+  EXPECT_EQ(field_all.size(), fast.size() + model_keys.size());
+  const auto reader = cr::YamlParamReader::fromFile(kConfigDir + "boll_detector_field.yaml");
+  std::string cfg;
+  ASSERT_TRUE(reader.getString("detector/model_cfg", cfg));
+  EXPECT_EQ(cfg, "config/models/boll_field.cfg");
 }
 
 TEST(Configs, BadValueIsReportedWithKeyAndRange) {

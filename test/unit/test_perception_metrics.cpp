@@ -1,4 +1,4 @@
-// Precision, recall and VOC all-point AP@0.5 on a hand-made case.
+// Precision, recall and VOC all-point AP on hand-made cases: IoU threshold, classes, difficult boxes.
 #include <gtest/gtest.h>
 
 #include "cotton_rover/perception/detection_metrics.h"
@@ -26,8 +26,8 @@ TEST(DetectionMetrics, HandMadeCase) {
   const DetectionMetrics m = evaluateDetections({a, b}, 0.5);
   EXPECT_EQ(m.images, 2);
   EXPECT_EQ(m.truths, 3);
-  EXPECT_NEAR(m.map50, (1.0 + 0.6 + 0.6) / 3.0, 1e-12);
-  EXPECT_NEAR(m.ap50.at(0), m.map50, 1e-12);
+  EXPECT_NEAR(m.map, (1.0 + 0.6 + 0.6) / 3.0, 1e-12);
+  EXPECT_NEAR(m.per_class.at(0).ap, m.map, 1e-12);
   // At 0.5: 4 detections, TP 2 -> precision 0.5, recall 2/3.
   EXPECT_EQ(m.detections, 4);
   EXPECT_EQ(m.true_positives, 2);
@@ -50,8 +50,8 @@ TEST(DetectionMetrics, IouBelowHalfIsAMissAndClassesAreSeparate) {
   EXPECT_EQ(m.true_positives, 0);
   EXPECT_DOUBLE_EQ(m.precision, 0.0);
   EXPECT_DOUBLE_EQ(m.recall, 0.0);
-  EXPECT_DOUBLE_EQ(m.map50, 0.0);
-  ASSERT_EQ(m.ap50.size(), 2u);  // both classes with truth count
+  EXPECT_DOUBLE_EQ(m.map, 0.0);
+  ASSERT_EQ(m.per_class.size(), 2u);  // both classes with truth count
 }
 
 TEST(DetectionMetrics, PerfectAndEmpty) {
@@ -61,10 +61,10 @@ TEST(DetectionMetrics, PerfectAndEmpty) {
   const DetectionMetrics m = evaluateDetections({a}, 0.5);
   EXPECT_DOUBLE_EQ(m.precision, 1.0);
   EXPECT_DOUBLE_EQ(m.recall, 1.0);
-  EXPECT_DOUBLE_EQ(m.map50, 1.0);
+  EXPECT_DOUBLE_EQ(m.map, 1.0);
   const DetectionMetrics none = evaluateDetections({}, 0.5);
   EXPECT_EQ(none.images, 0);
-  EXPECT_DOUBLE_EQ(none.map50, 0.0);
+  EXPECT_DOUBLE_EQ(none.map, 0.0);
   EXPECT_DOUBLE_EQ(averagePrecision({}, {}), 0.0);
 }
 
@@ -87,11 +87,81 @@ TEST(DetectionMetrics, DifficultBoxesAreNeitherFoundNorFalse) {
   EXPECT_EQ(m.false_positives, 2);
   EXPECT_DOUBLE_EQ(m.recall, 1.0);
   // AP: TP first, then two FPs -> 1.0; the ignored detection does not enter the curve.
-  EXPECT_DOUBLE_EQ(m.map50, 1.0);
+  EXPECT_DOUBLE_EQ(m.map, 1.0);
   // Without the difficult boxes the same detection is a false positive.
   a.ignore.clear();
   a.ignore_class.clear();
   const DetectionMetrics strict = evaluateDetections({a}, 0.5);
   EXPECT_EQ(strict.false_positives, 3);
   EXPECT_EQ(strict.ignored, 0);
+}
+
+TEST(DetectionMetrics, IouThresholdDecidesTheMatch) {
+  // A detection 5 px beside its 20x20 truth: intersection 15 x 20 = 300, union 500, IoU 0.6.
+  ImageDetections a;
+  a.truth = {cv::Rect2d(0, 0, 20, 20)};
+  a.detections = {det(5, 0, 0.9f)};
+  DetectionEvalOptions o;
+  o.confidence_threshold = 0.5;
+  o.iou_threshold = 0.5;
+  const DetectionMetrics loose = evaluateDetections({a}, o);
+  EXPECT_DOUBLE_EQ(loose.iou_threshold, 0.5);
+  EXPECT_EQ(loose.true_positives, 1);
+  EXPECT_DOUBLE_EQ(loose.recall, 1.0);
+  EXPECT_DOUBLE_EQ(loose.map, 1.0);
+  o.iou_threshold = 0.6;  // IoU >= threshold matches
+  EXPECT_EQ(evaluateDetections({a}, o).true_positives, 1);
+  o.iou_threshold = 0.7;
+  const DetectionMetrics strict = evaluateDetections({a}, o);
+  EXPECT_DOUBLE_EQ(strict.iou_threshold, 0.7);
+  EXPECT_EQ(strict.true_positives, 0);
+  EXPECT_EQ(strict.false_positives, 1);
+  EXPECT_DOUBLE_EQ(strict.recall, 0.0);
+  EXPECT_DOUBLE_EQ(strict.map, 0.0);
+  // The old signature's third argument is the same threshold.
+  EXPECT_EQ(evaluateDetections({a}, 0.5, 0.7).true_positives, 0);
+}
+
+TEST(DetectionMetrics, ClassesNotEvaluatedAreExcludedAndCounted) {
+  // Two bolls (class 0) and a "cluster" box around both (class 1, as in the CC BY set), found
+  // by a one-class model: one boll detected, the other missed.  A two-class model also boxes
+  // the cluster.
+  ImageDetections a;
+  a.truth = {cv::Rect2d(0, 0, 20, 20), cv::Rect2d(22, 0, 20, 20), cv::Rect2d(0, 0, 42, 20)};
+  a.truth_class = {0, 0, 1};
+  a.detections = {det(0, 0, 0.9f, 0), Detection{cv::Rect2d(0, 0, 42, 20), 0.8f, 1}};
+  DetectionEvalOptions o;
+  o.confidence_threshold = 0.5;
+  o.classes = {0};
+  const DetectionMetrics one = evaluateDetections({a}, o);
+  EXPECT_EQ(one.truths, 2);  // the cluster is not a boll to find
+  ASSERT_EQ(one.excluded_truths.size(), 1u);
+  EXPECT_EQ(one.excluded_truths.at(1), 1);
+  EXPECT_EQ(one.excluded_detections, 1);  // nor is its detection a false boll
+  EXPECT_EQ(one.detections, 1);
+  EXPECT_EQ(one.false_positives, 0);
+  EXPECT_DOUBLE_EQ(one.precision, 1.0);
+  EXPECT_DOUBLE_EQ(one.recall, 0.5);
+  ASSERT_EQ(one.per_class.size(), 1u);
+  EXPECT_DOUBLE_EQ(one.per_class.at(0).ap, 0.5);
+  EXPECT_DOUBLE_EQ(one.map, 0.5);
+
+  // Both classes: per-class figures and the overall line over both.
+  o.classes = {0, 1};
+  const DetectionMetrics two = evaluateDetections({a}, o);
+  EXPECT_TRUE(two.excluded_truths.empty());
+  EXPECT_EQ(two.excluded_detections, 0);
+  EXPECT_EQ(two.truths, 3);
+  ASSERT_EQ(two.per_class.size(), 2u);
+  EXPECT_EQ(two.per_class.at(0).truths, 2);
+  EXPECT_DOUBLE_EQ(two.per_class.at(0).recall, 0.5);
+  EXPECT_EQ(two.per_class.at(1).truths, 1);
+  EXPECT_EQ(two.per_class.at(1).true_positives, 1);
+  EXPECT_DOUBLE_EQ(two.per_class.at(1).ap, 1.0);
+  EXPECT_EQ(two.true_positives, 2);
+  EXPECT_DOUBLE_EQ(two.recall, 2.0 / 3.0);
+  EXPECT_DOUBLE_EQ(two.map, 0.75);
+  // Empty = every class present, as with two.
+  o.classes.clear();
+  EXPECT_DOUBLE_EQ(evaluateDetections({a}, o).map, 0.75);
 }
