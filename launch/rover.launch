@@ -2,16 +2,23 @@
      controllers (drive_bridge, manipulator_bridge), the wheel odometry and the dual EKF; with
      harvest:=true (default) also the navigation node on /odometry/global (config/navigation.yaml:
      the taught path file), boll_detector on the ZED topics (camera/{left,right}/...) and the
-     harvest node, which waits for `rosservice call /harvest/start`. -->
+     harvest node, which waits for `rosservice call /harvest/start`.
+     boll_detector runs the field model (detector_config, default config/boll_detector_field.yaml);
+     detector_config:=$(find cotton_rover)/config/boll_detector.yaml runs the shipped fast model,
+     model:=PREFIX any darknet model.  backend:=cuda runs it on the Jetson's GPU (an OpenCV built
+     with CUDA; target cuda unless target:=cuda_fp16 is given). -->
 <launch>
   <arg name="rviz" default="false" doc="start rviz (needs a display)"/>
   <arg name="drive_port" default="/dev/ttyACM0" doc="serial port of the drive controller"/>
   <arg name="manipulator_port" default="/dev/ttyACM1" doc="serial port of the manipulator controller"/>
   <arg name="baud" default="115200" doc="serial baud rate of both controllers"/>
   <arg name="harvest" default="true" doc="run navigation, boll_detector and the harvest node"/>
-  <arg name="model" default="" doc="darknet model prefix for boll_detector; empty = the shipped one"/>
-  <arg name="dnn_backend" default="" doc="OpenCV DNN backend for boll_detector (cuda on a Jetson OpenCV with CUDA)"/>
-  <arg name="dnn_target" default="" doc="OpenCV DNN target for boll_detector (cuda, cuda_fp16)"/>
+  <arg name="detector_config" default="$(find cotton_rover)/config/boll_detector_field.yaml" doc="boll_detector parameter file: the field model (default) or config/boll_detector.yaml (the shipped fast model)"/>
+  <arg name="model" default="" doc="darknet model prefix for boll_detector (PREFIX.cfg/.weights/.names); empty = the detector_config's"/>
+  <arg name="dnn_backend" default="" doc="older name of backend"/>
+  <arg name="dnn_target" default="" doc="older name of target"/>
+  <arg name="backend" default="$(arg dnn_backend)" doc="OpenCV DNN backend for boll_detector (default | opencv | cuda: a Jetson OpenCV with CUDA); empty = the detector_config's"/>
+  <arg name="target" default="$(arg dnn_target)" doc="OpenCV DNN target for boll_detector (cpu | cuda | cuda_fp16); empty = cuda with backend:=cuda, else the detector_config's"/>
 
   <include file="$(find cotton_rover)/launch/include/common.launch">
     <arg name="rviz" value="$(arg rviz)"/>
@@ -41,9 +48,10 @@
       <param name="pose_topic" value="/odometry/global"/>
     </node>
     <include file="$(find cotton_rover)/launch/include/perception.launch">
+      <arg name="config" value="$(arg detector_config)"/>
       <arg name="model" value="$(arg model)"/>
-      <arg name="backend" value="$(arg dnn_backend)"/>
-      <arg name="target" value="$(arg dnn_target)"/>
+      <arg name="backend" value="$(arg backend)"/>
+      <arg name="target" value="$(arg target)"/>
     </include>
     <node pkg="cotton_rover" type="harvest" name="harvest" required="true">
       <rosparam command="load" file="$(find cotton_rover)/config/harvest.yaml"/>
