@@ -454,6 +454,7 @@ if(CATKIN_ENABLE_TESTING)
     test/unit/test_perception_pipeline.cpp
     test/unit/test_perception_stereo.cpp
     test/unit/test_perception_tracker.cpp
+    test/unit/test_perception_yolov3_tiny.cpp
   )
   target_link_libraries(test_perception ${PROJECT_NAME}_perception ${PROJECT_NAME}_sim
     GTest::gtest_main)
