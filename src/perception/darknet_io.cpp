@@ -69,7 +69,7 @@ DarknetCfgInfo parseDarknetCfg(const std::string& text) {
 
   // Output channels per layer, to count the weights each convolution needs.
   std::vector<int> channels;
-  int64_t floats = 0;
+  int64_t floats = 0, bn_statistics = 0;
   bool known = true;
   int current = 0;
   for (const auto& [type, kv] : sections) {
@@ -87,6 +87,7 @@ DarknetCfgInfo parseDarknetCfg(const std::string& text) {
       const bool bn = get(kv, "batch_normalize", 0) == 1;
       floats += static_cast<int64_t>(filters) * (bn ? 4 : 1) +
                 static_cast<int64_t>(filters) * (current / groups) * size * size;
+      if (bn) bn_statistics += 2 * static_cast<int64_t>(filters);
       current = filters;
     } else if (type == "yolo" || type == "region") {
       info.yolo_classes.push_back(get(kv, "classes", -1));
@@ -117,6 +118,7 @@ DarknetCfgInfo parseDarknetCfg(const std::string& text) {
     channels.push_back(current);
   }
   info.weight_floats = known ? floats : -1;
+  info.parameters = known ? floats - bn_statistics : -1;
   return info;
 }
 

@@ -99,6 +99,9 @@ TEST(DarknetIo, CfgFactsAreParsed) {
   EXPECT_EQ(info.channels, 3);
   EXPECT_EQ(info.convolutional_layers, 2);
   EXPECT_EQ(info.yolo_classes, std::vector<int>{1});
+  // conv 1: 2 x (beta, gamma, mean, var) + 2 x 3 kernel; conv 2: 6 biases + 6 x 2 kernel.
+  EXPECT_EQ(info.weight_floats, 8 + 6 + 6 + 12);
+  EXPECT_EQ(info.parameters, 8 + 6 + 6 + 12 - 2 * 2);  // less the running means and variances
 }
 
 TEST(Detector, WeightsRoundTripMatchesTheHandComputedForwardPass) {

@@ -24,6 +24,9 @@ struct DarknetCfgInfo {
   /// float32 values the .weights file must hold after its header (-1 when a layer type the
   /// count does not know makes it unknown).
   int64_t weight_floats = -1;
+  /// Learned parameters: weight_floats less the batch-norm running means and variances (what a
+  /// training framework counts); -1 when weight_floats is.
+  int64_t parameters = -1;
 };
 
 /// Parse cfg text (comments with '#' or ';', spaces around '=' allowed).
