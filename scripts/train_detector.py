@@ -1,27 +1,31 @@
 #!/usr/bin/python3
-"""Train the boll detector (a small YOLOv3-tiny-style darknet model) and export it for the C++
-Detector (OpenCV DNN): PREFIX.cfg, PREFIX.weights, PREFIX.names.
+"""Train a boll detector (darknet, YOLOv3 family) and export it for the C++ Detector (OpenCV
+DNN): PREFIX.cfg, PREFIX.weights, PREFIX.names.
 
-  /usr/bin/python3 scripts/train_detector.py                  # the shipped config/models/boll_tiny
-  /usr/bin/python3 scripts/train_detector.py --data DIR --out PREFIX [--init config/models/boll_tiny]
+  /usr/bin/python3 scripts/train_detector.py                  # the shipped fast model, boll_tiny
+  /usr/bin/python3 scripts/train_detector.py --preset field   # the shipped field model, boll_field
+  /usr/bin/python3 scripts/train_detector.py --data DIR --val-data VAL --init config/models/boll_field \
+      --out PREFIX                                            # fine-tune on your own field's images
 
-Training data: --data DIR (YOLO layout: DIR/images/*.png|jpg, DIR/labels/<stem>.txt, any image
-size; repeatable) or --render N --seed S (calls the built render_dataset).  After training the
-model is exported, loaded back with cv2.dnn.readNetFromDarknet and checked against torch, then
-evaluated with OpenCV on a held-out set (--eval-data DIR, or --eval-render N --eval-seed S):
-precision / recall / AP@0.5 and ms per frame at 1280x720 on one thread, letterbox included,
-with DIR/ignore/ boxes (bolls the labelling rule does not require) counted neither way.  The
-confidence threshold is chosen on a separate validation set (--val-data DIR, or --val-render N
---val-seed S; the lowest with precision >= --min-precision), never on the held-out set.
-Seeded: the same command gives the same model.  See docs/detection_training.md.
+Training data, mixed: real labelled images (--data DIR, YOLO layout: DIR/images/*.png|jpg,
+DIR/labels/<stem>.txt with box or polygon lines, any image size; repeatable), simulator renders
+(--render N, the built render_dataset) and Python field scenes with real boll crops pasted in
+(--scenes N, detector/scene.py; --boll-crops DIR); --real-fraction sets the share of crops from
+the real sets.  Starting weights: --init PREFIX (fine-tune a model as it is), --pretrained
+PREFIX|coco (its architecture and weights, new one-class heads) or --backbone PREFIX|coco (the
+boll_tiny architecture, leading convolutions from it).  After training the model is exported,
+loaded back with cv2.dnn.readNetFromDarknet and checked against torch; the confidence threshold
+is chosen on a validation set (--val-data DIR..., else rendered / scene sets of their own seeds;
+the lowest with precision >= --min-precision), never on a held-out set; then every held-out set
+(--eval-data DIR..., default the CC BY photographs' valid/ and test/, and --eval-render N
+rendered images) is evaluated with OpenCV: precision / recall / AP@0.5, before and after for
+--init, and ms per frame on one thread.  Seeded: the same command and thread count give the same
+model.  See docs/detection_training.md.
 """
 
 import argparse
-import hashlib
 import os
 import random
-import shutil
-import subprocess
 import sys
 import time
 
@@ -34,9 +38,9 @@ REPO = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
 
 from detector import augment, darknet, data, loss as yloss, metrics, model as dmodel  # noqa: E402
+from detector.sources import (RULE_ARGS, coco_prefix, find_render_tool, kmeans_anchors, n_anchors,  # noqa: E402
+                              pretrained_model, render, scenes)
 
-# The labelling rule (docs/detection_training.md), passed explicitly so a cached set names it.
-RULE_ARGS = "--min-visible 0.4 --min-size 6 --max-overlap 0.45"
 
 
 def log(*a):
@@ -44,70 +48,6 @@ def log(*a):
 
 
 # ------------------------------------------------------------------------------------ data
-def find_render_tool(explicit):
-    if explicit:
-        return explicit
-    for cand in (os.path.join(REPO, ".ws/devel/lib/cotton_rover/render_dataset"),
-                 os.path.join(REPO, ".ws/build/devel/lib/cotton_rover/render_dataset"),
-                 shutil.which("render_dataset") or ""):
-        if cand and os.access(cand, os.X_OK):
-            return cand
-    sys.exit("train_detector: render_dataset not found: build the package (scripts/setup) or "
-             "pass --render-tool PATH")
-
-
-def render(tool, count, seed, work, scenario=None, rule=RULE_ARGS):
-    """Rendered set DIR (reused when an identical one exists)."""
-    args = ["--count", str(count), "--seed", str(seed), "--visibility"] + rule.split()
-    if scenario:
-        args += ["--scenario", os.path.abspath(scenario)]
-    st = os.stat(tool)  # a rebuilt tool may label differently: it is part of the key
-    key = hashlib.sha1(("%s %d %d" % (" ".join(args), st.st_size, int(st.st_mtime))).encode()).hexdigest()[:8]
-    out = os.path.join(work, "render_s%d_n%d_%s" % (seed, count, key))
-    stamp = os.path.join(out, "complete")
-    if os.path.exists(stamp):
-        log("  reusing %s" % out)
-        return out
-    os.makedirs(work, exist_ok=True)
-    if os.path.isdir(out):
-        shutil.rmtree(out)
-    t = time.time()
-    res = subprocess.run([tool, "--out", out] + args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                         universal_newlines=True)
-    for line in res.stdout.splitlines():
-        log("  " + line)
-    if res.returncode != 0:
-        sys.exit("train_detector: render_dataset failed (%d)" % res.returncode)
-    with open(stamp, "w") as f:
-        f.write(" ".join(args) + "\n")
-    log("  rendered %d images in %.0f s" % (count, time.time() - t))
-    return out
-
-
-def kmeans_anchors(samples, k, seed):
-    """k anchors (w, h) by k-means with 1 - IoU distance over every box, sorted by area."""
-    boxes = [s.boxes[s.labelled] for s in samples]  # the boxes the labelling rule requires
-    wh = np.concatenate([np.stack([b[:, 2] - b[:, 0], b[:, 3] - b[:, 1]], 1) for b in boxes if len(b)],
-                        0).astype(np.float64)
-    wh = wh[(wh > 1).all(1)]
-    if len(wh) < k:
-        raise SystemExit("train_detector: only %d labelled boxes, need at least %d" % (len(wh), k))
-    rng = np.random.default_rng(seed)
-    # Start from quantiles of the area so the result does not depend on luck.
-    order = np.argsort(wh.prod(1))
-    cent = wh[order[((np.arange(k) + 0.5) / k * len(wh)).astype(int)]].copy()
-    for _ in range(100):
-        assign = yloss.wh_iou(wh, cent).argmax(1)
-        new = np.array([np.median(wh[assign == j], 0) if np.any(assign == j) else wh[rng.integers(len(wh))]
-                        for j in range(k)])
-        if np.allclose(new, cent):
-            break
-        cent = new
-    cent = cent[np.argsort(cent.prod(1))]
-    fit = yloss.wh_iou(wh, cent).max(1).mean()
-    return [(float(round(w)), float(round(h))) for w, h in cent], fit
-
-
 def make_batch(samples, idx, crop_w, crop_h, rng, cfg):
     imgs, targets, ignores = [], [], []
     for i in idx:
@@ -140,12 +80,36 @@ class Ema:
                     e.copy_(p)
 
 
-def train(args, samples, model):
+def frozen_layers(model, n):
+    """Freeze the first n sections (their parameters and BN statistics): fine-tuning keeps
+    the pretrained low-level features, and back-propagation stops early (faster on a CPU)."""
+    for i in range(min(n, len(model.layers))):
+        for p in model.layers[i].parameters():
+            p.requires_grad_(False)
+
+
+def set_train_mode(model, n_frozen):
+    model.train()
+    for i in range(min(n_frozen, len(model.layers))):
+        model.layers[i].eval()
+
+
+def crop_order(rng, groups, fractions, total):
+    """Sample indices for `total` crops: each crop comes from group g with probability
+    fractions[g], uniformly within the group."""
+    which = rng.choice(len(groups), size=total, p=fractions)
+    return np.array([groups[g][int(rng.integers(len(groups[g])))] for g in which], np.int64)
+
+
+def train(args, samples, model, groups=None, fractions=None):
     rng = np.random.default_rng(args.seed)
     cfg = augment.AugmentConfig(scale=tuple(args.zoom))
     crit = yloss.YoloLoss(model)
+    frozen_layers(model, args.freeze)
     decay, no_decay = [], []
     for name, p in model.named_parameters():
+        if not p.requires_grad:
+            continue
         (no_decay if p.ndim <= 1 else decay).append(p)
     opt = torch.optim.AdamW([{"params": decay, "weight_decay": args.weight_decay},
                              {"params": no_decay, "weight_decay": 0.0}], lr=args.lr)
@@ -157,8 +121,11 @@ def train(args, samples, model):
     step = 0
     t0 = time.time()
     for epoch in range(args.epochs):
-        model.train()
-        order = np.concatenate([rng.permutation(n) for _ in range(args.crops_per_image)])
+        set_train_mode(model, args.freeze)
+        if groups is None:
+            order = np.concatenate([rng.permutation(n) for _ in range(args.crops_per_image)])
+        else:
+            order = crop_order(rng, groups, fractions, steps_per_epoch * args.batch)
         sums, count = {}, 0
         for s in range(steps_per_epoch):
             lr = args.lr * (step + 1) / warm if step < warm else \
@@ -173,7 +140,7 @@ def train(args, samples, model):
                 sys.exit("train_detector: loss is not finite at step %d" % step)
             opt.zero_grad()
             loss.backward()
-            torch.nn.utils.clip_grad_norm_(model.parameters(), 10.0)
+            torch.nn.utils.clip_grad_norm_([p for p in model.parameters() if p.requires_grad], 10.0)
             opt.step()
             ema.update(model)
             step += 1
@@ -267,31 +234,62 @@ def time_frames(prefix, eval_set, n=60):
 
 
 # ------------------------------------------------------------------------------------ main
+CCBY = os.path.join(os.path.dirname(REPO), "shared", "data", "real_bolls_ccby")
+
+# The shipped models' recipes: `--preset fast` (the default) trains config/models/boll_tiny,
+# `--preset field` config/models/boll_field.  Options given on the command line win.
+PRESETS = {
+    "fast": dict(out=os.path.join(REPO, "config", "models", "boll_tiny"), render=600, scenes=600,
+                 backbone="coco", epochs=30, crop=256, zoom=[0.6, 1.5], threads=1, freeze=0),
+    "field": dict(out=os.path.join(REPO, "config", "models", "boll_field"), render=600, scenes=600,
+                  pretrained="coco", net_width=608, net_height=608, epochs=6, crop=320, batch=8,
+                  crops_per_image=1, zoom=[0.5, 1.6], lr=1e-3, threads=1, freeze=4, ema=0.998,
+                  min_precision=0.9),
+}
+
+
 def parse_args(argv):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--data", action="append", default=[], help="YOLO-layout training set (repeatable)")
-    p.add_argument("--render", type=int, default=None, help="render this many training images (default 600 "
-                   "when no --data is given)")
+    p.add_argument("--preset", choices=sorted(PRESETS), default=None,
+                   help="a shipped model's recipe: fast (boll_tiny, the default with no --data) or field "
+                   "(boll_field); other options override it")
+    p.add_argument("--data", action="append", default=[], help="YOLO-layout real training set (repeatable; box "
+                   "or polygon labels; classes beyond --names are dropped)")
+    p.add_argument("--real-fraction", type=float, default=None, help="share of training crops drawn from --data "
+                   "sets when generated images (--render, --scenes) are mixed in (default 0.3)")
+    p.add_argument("--render", type=int, default=None, help="render this many simulator images (render_dataset)")
+    p.add_argument("--scenes", type=int, default=None, help="this many Python field scenes (detector/scene.py)")
+    p.add_argument("--scene-seed", type=int, default=11, help="field-scene seed (default 11)")
+    p.add_argument("--boll-crops", action="append", default=None, help="YOLO-layout set whose class-0 boxes or "
+                   "polygons are cut and pasted into the field scenes (repeatable; default the CC BY set's train/ "
+                   "at %s when present)" % os.path.join(CCBY, "train"))
     p.add_argument("--seed", type=int, default=1, help="render and training seed (default 1)")
     p.add_argument("--scenario", default=None, help="scenario for rendering (render_dataset's default: "
                    "config/scenarios/paper_picking.yaml)")
     p.add_argument("--render-tool", default=None, help="render_dataset binary (default: .ws/devel/lib/...)")
     p.add_argument("--work", default=os.path.join(REPO, ".ws", "detector_data"),
-                   help="where rendered sets go (reused when identical)")
-    p.add_argument("--eval-data", default=None, help="held-out YOLO-layout set (default: rendered)")
-    p.add_argument("--eval-render", type=int, default=200, help="held-out rendered images (default 200)")
+                   help="where generated sets and the COCO download go (reused when identical)")
+    p.add_argument("--eval-data", action="append", default=None, help="held-out YOLO-layout set, printed on its "
+                   "own (repeatable; default the CC BY set's valid/ and test/ when present)")
+    p.add_argument("--eval-render", type=int, default=200, help="held-out rendered images (default 200; 0 = none)")
     p.add_argument("--eval-seed", type=int, default=777, help="held-out render seed (default 777)")
-    p.add_argument("--val-data", default=None, help="validation YOLO-layout set that chooses the confidence "
-                   "threshold (default: rendered when training renders)")
+    p.add_argument("--val-data", action="append", default=[], help="validation YOLO-layout set that chooses the "
+                   "confidence threshold (repeatable, pooled; default: rendered / scenes when training uses them)")
     p.add_argument("--val-render", type=int, default=200, help="validation rendered images (default 200)")
+    p.add_argument("--val-seed", type=int, default=2, help="validation render seed (default 2)")
+    p.add_argument("--val-scenes", type=int, default=150, help="validation field scenes (seed --scene-seed + 1000, "
+                   "default 150) when training uses scenes")
     p.add_argument("--min-precision", type=float, default=0.96, help="the confidence threshold is the lowest "
                    "whose validation precision reaches this (default 0.96)")
-    p.add_argument("--val-seed", type=int, default=2, help="validation render seed (default 2)")
-    p.add_argument("--out", default=os.path.join(REPO, "config", "models", "boll_tiny"),
-                   help="output prefix: PREFIX.cfg, .weights, .names (default config/models/boll_tiny)")
+    p.add_argument("--out", default=None, help="output prefix: PREFIX.cfg, .weights, .names")
     p.add_argument("--names", default="open_boll", help="comma-separated class names (default open_boll)")
     p.add_argument("--init", default=None, help="start from this PREFIX.cfg/.weights (fine-tuning; keeps its "
-                   "architecture, input size and anchors)")
+                   "architecture, input size, anchors and heads); its figures are printed before and after")
+    p.add_argument("--pretrained", default=None, help="darknet PREFIX (or 'coco': COCO YOLOv3-tiny) whose "
+                   "architecture and weights are used with new one-class heads and k-means anchors")
+    p.add_argument("--backbone", default=None, help="darknet PREFIX (or 'coco') whose leading convolutions "
+                   "initialise the boll_tiny architecture's where the shapes match")
+    p.add_argument("--freeze", type=int, default=0, help="freeze the first N sections (default 0)")
     p.add_argument("--net-width", type=int, default=640, help="network input width, multiple of 32 (640)")
     p.add_argument("--net-height", type=int, default=352, help="network input height, multiple of 32 (352)")
     p.add_argument("--width-mult", type=float, default=1.0, help="channel multiplier (1.0)")
@@ -312,17 +310,54 @@ def parse_args(argv):
                    "validation set, see --min-precision; 0.5 without one)")
     p.add_argument("--nms", type=float, default=0.45, help="NMS IoU (default 0.45, as the Detector)")
     p.add_argument("--threads", type=int, default=1,
-                   help="torch / OpenCV threads (default 1, as the shipped model: the weights depend on it)")
-    p.add_argument("--limit", type=int, default=None, help="use at most this many training images")
+                   help="torch / OpenCV threads (default 1, as the shipped models: the weights depend on it)")
+    p.add_argument("--limit", type=int, default=None, help="use at most this many images of each set")
+    explicit = {a.dest for a in p._actions if any(o in argv for o in a.option_strings)}
     a = p.parse_args(argv)
-    if a.render is None and not a.data:
-        a.render = 600
+    preset = a.preset or (None if a.data else "fast")
+    if preset:
+        for k, v in PRESETS[preset].items():
+            if k not in explicit:
+                setattr(a, k, v)
+    a.preset = preset
+    if a.out is None:
+        p.error("--out PREFIX is needed without a --preset")
+    if a.render is None:
+        a.render = 0
+    if a.scenes is None:
+        a.scenes = 0
+    if a.boll_crops is None:
+        a.boll_crops = [os.path.join(CCBY, "train")] if os.path.isdir(os.path.join(CCBY, "train")) else []
+    if a.eval_data is None:
+        a.eval_data = [os.path.join(CCBY, x) for x in ("valid", "test") if os.path.isdir(os.path.join(CCBY, x))]
+    if a.real_fraction is None:
+        a.real_fraction = 0.3
+    if not 0 <= a.real_fraction <= 1:
+        p.error("--real-fraction must lie in [0, 1]")
+    if a.init and (a.pretrained or a.backbone):
+        p.error("--init keeps a model's architecture: do not combine it with --pretrained / --backbone")
     for v, name in ((a.net_width, "--net-width"), (a.net_height, "--net-height")):
         if v <= 0 or v % 32:
             p.error("%s must be a positive multiple of 32" % name)
     if a.crop <= 0 or a.crop % 16:
         p.error("--crop must be a positive multiple of 16")
     return a
+
+
+def describe(ev, conf):
+    p, r, tp, fp, fn = ev.at(conf)
+    return "precision %.4f recall %.4f AP@0.5 %.4f (tp %d fp %d fn %d) at conf %.2f" % (p, r, ev.ap(), tp, fp, fn, conf)
+
+
+def recommended_conf(prefix, default=0.5):
+    with open(prefix + ".cfg") as f:
+        for line in f:
+            if "recommended confidence" in line:
+                try:
+                    return float(line.split("recommended confidence")[1].split(",")[0])
+                except ValueError:
+                    break
+    return default
 
 
 def main(argv=None):
@@ -335,88 +370,131 @@ def main(argv=None):
     torch.manual_seed(args.seed)
     names = [n.strip() for n in args.names.split(",") if n.strip()]
     t_start = time.time()
+    log("== recipe: preset %s, out %s" % (args.preset or "none", args.out))
 
+    for k in ("pretrained", "backbone"):
+        if getattr(args, k) == "coco":
+            setattr(args, k, coco_prefix(args.work))
     init = darknet.load_model(args.init) if args.init else None
     net_w, net_h = (init.width, init.height) if init else (args.net_width, args.net_height)
 
     log("== data")
-    dirs = list(args.data)
+    real_dirs, gen_dirs = list(args.data), []
     tool = None
     if args.render:
         tool = find_render_tool(args.render_tool)
-        dirs.append(render(tool, args.render, args.seed, args.work, args.scenario, args.rule))
-    samples = []
-    for d in dirs:
-        s = data.load_dataset(d, net_w, net_h, len(names), args.limit, band=tuple(args.soft_band))
-        n_soft = sum(int((x.targets < 1).sum()) for x in s)
-        log("  %s: %d images, %d boxes%s" % (d, len(s), sum(int(x.labelled.sum()) for x in s),
-                                            ", soft objectness targets from visibility/ (%d graded)" % n_soft
-                                            if n_soft else ""))
-        samples += s
+        gen_dirs.append(render(tool, args.render, args.seed, args.work, args.scenario, args.rule))
+    if args.scenes:
+        gen_dirs.append(scenes(args.scenes, args.scene_seed, args.work, args.boll_crops))
+    samples, groups = [], [[], []]
+    for g, dirs in enumerate((real_dirs, gen_dirs)):
+        for d in dirs:
+            s = data.load_dataset(d, net_w, net_h, len(names), args.limit, band=tuple(args.soft_band))
+            n_soft = sum(int((x.targets < 1).sum()) for x in s)
+            log("  %s: %d images, %d boxes%s" % (d, len(s), sum(int(x.labelled.sum()) for x in s),
+                                                ", soft objectness targets from visibility/ (%d graded)" % n_soft
+                                                if n_soft else ""))
+            groups[g] += range(len(samples), len(samples) + len(s))
+            samples += s
     if not samples:
         sys.exit("train_detector: no training images")
-    if args.eval_data:
-        eval_dir = args.eval_data
+    if groups[0] and groups[1]:
+        fractions = [args.real_fraction, 1 - args.real_fraction]
+        log("  crops: %.0f %% from the real sets, %.0f %% from the generated ones" % (100 * fractions[0], 100 * fractions[1]))
+        groups_used = groups
     else:
-        tool = tool or find_render_tool(args.render_tool)
-        eval_dir = render(tool, args.eval_render, args.eval_seed, args.work, args.scenario, args.rule)
-    eval_set = data.load_eval_set(eval_dir, len(names))
-    log("  held-out %s: %d images, %d boxes" % (eval_dir, len(eval_set), sum(len(l) for _, _, l, _ in eval_set)))
+        groups_used, fractions = None, None
 
+    eval_sets = []
+    if args.eval_render:
+        tool = tool or find_render_tool(args.render_tool)
+        eval_sets.append(("rendered held-out (seed %d)" % args.eval_seed,
+                          render(tool, args.eval_render, args.eval_seed, args.work, args.scenario, args.rule)))
+    eval_sets += [("real %s" % d, d) for d in args.eval_data]
+    eval_loaded = [(name, data.load_eval_set(d, len(names), args.limit)) for name, d in eval_sets]
+    for name, es in eval_loaded:
+        log("  held-out %s: %d images, %d boxes" % (name, len(es), sum(len(l) for _, _, l, _ in es)))
+    val_dirs = list(args.val_data)
+    if not val_dirs and args.conf is None:
+        if args.render:
+            val_dirs.append(render(tool, args.val_render, args.val_seed, args.work, args.scenario, args.rule))
+        if args.scenes and args.val_scenes:
+            val_dirs.append(scenes(args.val_scenes, args.scene_seed + 1000, args.work, args.boll_crops))
+    val_set = [x for d in val_dirs for x in data.load_eval_set(d, len(names), args.limit)]
+
+    before = {}
     if init is not None:
         model = init.train()
-        anchors = model.sections[model.heads[0]]["anchors"]
-        log("== model from %s (%dx%d), anchors %s" % (args.init, net_w, net_h, anchors))
+        log("== model from %s (%dx%d), anchors %s" % (args.init, net_w, net_h, model.sections[model.heads[0]]["anchors"]))
+        c0 = recommended_conf(args.init, args.conf or 0.5)
+        for name, es in eval_loaded:
+            before[name] = (evaluate(args.init, es, args.nms), c0)
     else:
-        anchors, fit = kmeans_anchors(samples, 6, args.seed)
+        k = n_anchors(args.pretrained) if args.pretrained else 6
+        anchors, fit = kmeans_anchors(samples, k, args.seed)
         log("== anchors (k-means, mean best IoU %.2f): %s" % (fit, anchors))
-        model = dmodel.DarknetModel(dmodel.boll_tiny_sections(anchors, len(names), args.width_mult), net_w, net_h)
+        if args.pretrained:
+            model, copied, fresh = pretrained_model(args.pretrained, anchors, len(names), net_w, net_h)
+            log("== model %s with new %d-class heads: %d convolutions pretrained, %d new" % (
+                args.pretrained, len(names), copied, fresh))
+        else:
+            model = dmodel.DarknetModel(dmodel.boll_tiny_sections(anchors, len(names), args.width_mult), net_w, net_h)
+            if args.backbone:
+                src = darknet.load_model(args.backbone)
+                copied = 0
+                for (_, dst), (_, s) in zip(darknet.conv_layers(model), darknet.conv_layers(src)):
+                    if dst[0].weight.shape != s[0].weight.shape:
+                        break
+                    dst.load_state_dict(s.state_dict())
+                    copied += 1
+                log("== boll_tiny architecture, first %d convolutions from %s" % (copied, args.backbone))
     n_par = sum(p.numel() for p in model.parameters())
-    log("  %d parameters, input %dx%d RGB 0..1 letterboxed" % (n_par, net_w, net_h))
+    log("  %d parameters, input %dx%d RGB 0..1 letterboxed, first %d sections frozen" % (n_par, net_w, net_h, args.freeze))
 
-    log("== training: %d epochs x %d crops of %dx%d, batch %d" % (
-        args.epochs, len(samples) * args.crops_per_image, args.crop, args.crop, args.batch))
-    model, train_s = train(args, samples, model)
+    log("== training: %d epochs x %d crops of %dx%d, batch %d, %d thread(s)" % (
+        args.epochs, len(samples) * args.crops_per_image, args.crop, args.crop, args.batch, args.threads))
+    model, train_s = train(args, samples, model, groups_used, fractions)
 
     log("== export")
     os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
     darknet.export(model, args.out, names, comment=cfg_comment(names, args.conf, args.nms),
                    seen=len(samples) * args.crops_per_image * args.epochs)
-    diff = verify_export(model, args.out, eval_set)
+    check_set = eval_loaded[0][1] if eval_loaded else val_set
+    diff = verify_export(model, args.out, check_set)
     size_kb = os.path.getsize(args.out + ".weights") / 1024.0
     log("  %s.cfg / .weights (%.0f KB) / .names; OpenCV vs torch max |diff| %.2e" % (args.out, size_kb, diff))
     if diff > 1e-3:
         sys.exit("train_detector: OpenCV output differs from torch by %.2e" % diff)
 
     if args.conf is None:
-        val_dir = args.val_data
-        if val_dir is None and args.render:
-            val_dir = render(tool, args.val_render, args.val_seed, args.work, args.scenario, args.rule)
-        if val_dir is not None:
-            val = evaluate(args.out, data.load_eval_set(val_dir, len(names)), args.nms)
+        if val_set:
+            val = evaluate(args.out, val_set, args.nms)
             args.conf, vp, vr, rule = choose_confidence(val, args.min_precision)
-            log("== confidence threshold %.2f: %s on the validation set %s (precision %.4f recall %.4f)"
-                % (args.conf, rule, val_dir, vp, vr))
+            log("== confidence threshold %.2f: %s on the validation set %s (%d images; precision %.4f recall %.4f)"
+                % (args.conf, rule, ", ".join(val_dirs), len(val_set), vp, vr))
         else:
             args.conf = 0.5
             log("== confidence threshold 0.50 (no validation set: --val-data DIR chooses one)")
         with open(args.out + ".cfg", "w") as f:  # the header now names the chosen confidence
             f.write(darknet.cfg_text(model, cfg_comment(names, args.conf, args.nms)))
 
-    n_ign = sum(len(i) for _, _, _, i in eval_set)
-    log("== held-out evaluation (OpenCV DNN, IoU 0.5, NMS %.2f; %d difficult boxes counted neither way)"
-        % (args.nms, n_ign))
-    ev = evaluate(args.out, eval_set, args.nms)
-    log("  AP@0.5 %.4f over %d labelled bolls" % (ev.ap(), ev.n_gt))
-    for th in sorted(set(CONF_GRID[1::2] + [args.conf])):
-        p, r, tp, fp, fn = ev.at(th)
-        log("  conf %.2f: precision %.4f recall %.4f (tp %d fp %d fn %d, %d on difficult boxes)%s" % (
-            th, p, r, tp, fp, fn, ev.ignored(th), "   <- chosen" if abs(th - args.conf) < 1e-9 else ""))
-    p, r, tp, fp, fn = ev.at(args.conf)
-    ms, fw, fh = time_frames(args.out, eval_set)
+    log("== held-out evaluation (OpenCV DNN, IoU 0.5, NMS %.2f; difficult boxes counted neither way)" % args.nms)
+    summary = []
+    for name, es in eval_loaded:
+        ev = evaluate(args.out, es, args.nms)
+        log("  %s: %d images, %d bolls" % (name, len(es), ev.n_gt))
+        for th in sorted(set(CONF_GRID[1::2] + [args.conf])):
+            p, r, tp, fp, fn = ev.at(th)
+            log("    conf %.2f: precision %.4f recall %.4f (tp %d fp %d fn %d, %d on difficult boxes)%s" % (
+                th, p, r, tp, fp, fn, ev.ignored(th), "   <- chosen" if abs(th - args.conf) < 1e-9 else ""))
+        if name in before:
+            log("    before (%s): %s" % (args.init, describe(*before[name])))
+        log("    after: %s" % describe(ev, args.conf))
+        summary.append("%s: P %.3f R %.3f AP %.3f" % ((name,) + ev.at(args.conf)[:2] + (ev.ap(),)))
+    ms, fw, fh = time_frames(args.out, check_set)
     log("  %.1f ms per %dx%d frame on one thread (letterbox + forward)" % (ms, fw, fh))
-    log("== summary: precision %.4f recall %.4f AP@0.5 %.4f at conf %.2f; %.1f ms/frame; training %.0f s, "
-        "total %.0f s" % (p, r, ev.ap(), args.conf, ms, train_s, time.time() - t_start))
+    log("== summary at conf %.2f: %s; %.1f ms/frame; training %.0f s, total %.0f s" % (
+        args.conf, "; ".join(summary), ms, train_s, time.time() - t_start))
     return 0
 
 

@@ -61,9 +61,26 @@ def letterbox(bgr, net_w, net_h):
     return out, g
 
 
+def parse_label_line(parts):
+    """(class, cx, cy, w, h) normalised from one YOLO label line: a box ("class cx cy w h") or a
+    segmentation polygon ("class x1 y1 ... xn yn", n >= 3), whose bounding box it returns.
+    Raises ValueError on anything else."""
+    if len(parts) < 5:
+        raise ValueError("too few fields")
+    c = int(float(parts[0]))
+    v = [float(x) for x in parts[1:]]
+    if len(v) == 4:
+        return (c,) + tuple(v)
+    if len(v) < 6 or len(v) % 2:
+        raise ValueError("neither a box nor a polygon")
+    xs, ys = v[0::2], v[1::2]
+    return c, (min(xs) + max(xs)) / 2, (min(ys) + max(ys)) / 2, max(xs) - min(xs), max(ys) - min(ys)
+
+
 def read_labels(path, num_classes, w, h, warnings=None):
-    """Labels of one image as N x 5 (class, x0, y0, x1, y1) image px; bad lines are skipped
-    (counted in `warnings` when given)."""
+    """Labels of one image as N x 5 (class, x0, y0, x1, y1) image px; box or polygon lines (see
+    parse_label_line).  Bad lines are skipped (counted in `warnings` when given); so are classes
+    the model does not have (e.g. "cluster" boxes of a two-class set: counted as "other_class")."""
     rows = []
     if not os.path.exists(path):
         return np.zeros((0, 5))
@@ -73,23 +90,24 @@ def read_labels(path, num_classes, w, h, warnings=None):
             if not parts:
                 continue
             try:
-                c = int(float(parts[0]))
-                cx, cy, bw, bh = (float(x) for x in parts[1:5])
-                if len(parts) < 5:
-                    raise ValueError
+                c, cx, cy, bw, bh = parse_label_line(parts)
             except ValueError:
                 if warnings is not None:
                     warnings["malformed"] = warnings.get("malformed", 0) + 1
                 continue
             vals = np.array([cx, cy, bw, bh])
-            if not np.all(np.isfinite(vals)) or bw <= 0 or bh <= 0 or c < 0 or c >= num_classes:
+            if c >= num_classes and c >= 0:
+                if warnings is not None:
+                    warnings["other_class"] = warnings.get("other_class", 0) + 1
+                continue
+            if not np.all(np.isfinite(vals)) or bw <= 0 or bh <= 0 or c < 0:
                 if warnings is not None:
                     warnings["rejected"] = warnings.get("rejected", 0) + 1
                 continue
             x0, x1 = (cx - bw / 2) * w, (cx + bw / 2) * w
             y0, y1 = (cy - bh / 2) * h, (cy + bh / 2) * h
             rows.append([c, max(0.0, x0), max(0.0, y0), min(float(w), x1), min(float(h), y1)])
-    a = np.array(rows, dtype=np.float64).reshape(-1, 5)
+    a = np.array(rows, np.float64).reshape(-1, 5)
     return a[(a[:, 3] > a[:, 1]) & (a[:, 4] > a[:, 2])]
 
 

@@ -77,6 +77,18 @@ def _defaults(sec):
     return sec
 
 
+def maxpool(x, size, stride):
+    """Darknet's (and OpenCV's importer's) max-pool: padding size - 1 in all, (size - 1) // 2
+    before and the rest after; padded cells never win.  With stride == size this is
+    ceil-mode pooling; with stride 1 (YOLOv3-tiny's `size=2 stride=1`) the output keeps the input
+    size, each cell the max over itself and its right / lower neighbours."""
+    if stride == size:
+        return F.max_pool2d(x, size, size, ceil_mode=True)
+    pad = size - 1
+    x = F.pad(x, (pad // 2, pad - pad // 2, pad // 2, pad - pad // 2), value=float("-inf"))
+    return F.max_pool2d(x, size, stride)
+
+
 def route_indices(layers, index):
     """Absolute indices of a route section at `index`."""
     return [j if j >= 0 else index + j for j in layers]
@@ -110,8 +122,8 @@ class DarknetModel(nn.Module):
                 ch = int(s["filters"])
                 stride *= int(s["stride"])
             elif t == "maxpool":
-                if int(s["size"]) != int(s["stride"]):
-                    raise ValueError("section %d: only maxpool size == stride is supported" % i)
+                if int(s["stride"]) not in (1, int(s["size"])):
+                    raise ValueError("section %d: maxpool needs stride 1 or stride == size" % i)
                 self.layers.append(nn.Identity())
                 stride *= int(s["stride"])
             elif t == "route":
@@ -170,8 +182,7 @@ class DarknetModel(nn.Module):
             if t == "convolutional":
                 x = self.layers[i](x)
             elif t == "maxpool":
-                k = int(s["size"])
-                x = F.max_pool2d(x, k, k, ceil_mode=True)
+                x = maxpool(x, int(s["size"]), int(s["stride"]))
             elif t == "route":
                 idx = route_indices(s["layers"], i)
                 x = outs[idx[0]] if len(idx) == 1 else torch.cat([outs[j] for j in idx], 1)

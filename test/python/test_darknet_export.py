@@ -178,7 +178,19 @@ class DarknetExportTest(unittest.TestCase):
         lab = data.read_labels(path, 1, 100, 100, w)
         self.assertEqual(lab.shape, (1, 5))
         np.testing.assert_allclose(lab[0], [0, 45, 45, 55, 55])
-        self.assertEqual(w, {"malformed": 1, "rejected": 3})
+        self.assertEqual(w, {"malformed": 1, "rejected": 2, "other_class": 1})
+
+    def test_polygon_labels_become_boxes(self):
+        # YOLO segmentation lines (the CC BY set's): the polygon's bounding box; a 2-point
+        # "polygon" is malformed; class 1 ("cluster") is not a class of a one-class model.
+        path = os.path.join(self.tmp.name, "p.txt")
+        with open(path, "w") as f:
+            f.write("0 0.1 0.2 0.3 0.2 0.2 0.5\n0 0.1 0.1 0.2 0.2 0.3\n1 0.1 0.2 0.3 0.2 0.2 0.5\n")
+        w = {}
+        lab = data.read_labels(path, 1, 100, 200, w)
+        np.testing.assert_allclose(lab, [[0, 10, 40, 30, 100]])
+        self.assertEqual(w, {"malformed": 1, "other_class": 1})
+        self.assertEqual(len(data.read_labels(path, 2, 100, 200)), 2)
 
 
 if __name__ == "__main__":
