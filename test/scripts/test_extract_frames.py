@@ -184,6 +184,44 @@ class ExtractFrames(unittest.TestCase):
         self.assertIn("on %s/compressed" % TOPIC, self.run_tool(self.jpeg_bag, "--out", out2))
         self.assertEqual(len(os.listdir(os.path.join(out2, "images"))), 1)
 
+    def test_other_encodings(self):
+        import importlib.util
+        from importlib.machinery import SourceFileLoader
+        sys.dont_write_bytecode = True  # no scripts/__pycache__
+        loader = SourceFileLoader("extract_frames", TOOL)
+        tool = importlib.util.module_from_spec(importlib.util.spec_from_loader("extract_frames", loader))
+        loader.exec_module(tool)
+        stamp = rospy.Time(1)
+        # Row padding (step > width x 3) is dropped.
+        a = self.imgs[0][:40, :50]
+        m = raw(a, "bgr8", stamp)
+        m.step = 50 * 3 + 6
+        m.data = b"".join(row.tobytes() + b"\x07" * 6 for row in a)
+        np.testing.assert_array_equal(tool.decode_image(m), a)
+        # mono16, both byte orders: scaled so the brightest pixel is 255.
+        v = np.array([[0, 1000], [2000, 4000]], np.uint16)
+        for big in (False, True):
+            m = raw(v.astype(">u2" if big else "<u2").view(np.uint8).reshape(2, 4), "mono16", stamp)
+            m.is_bigendian = int(big)
+            m.step, m.width = 4, 2
+            np.testing.assert_array_equal(tool.decode_image(m)[:, :, 0], [[0, 63], [127, 255]])
+        # Bayer RGGB of a uniform colour demosaics to that colour (BGR 10, 100, 200).
+        mosaic = np.zeros((8, 8), np.uint8)
+        mosaic[0::2, 0::2], mosaic[0::2, 1::2], mosaic[1::2, 0::2], mosaic[1::2, 1::2] = 200, 100, 100, 10
+        np.testing.assert_allclose(tool.decode_image(raw(mosaic, "bayer_rggb8", stamp))[2:6, 2:6],
+                                   np.broadcast_to([10, 100, 200], (4, 4, 3)), atol=2)
+        # UYVY grey.
+        uyvy = np.full((4, 8), 128, np.uint8)
+        m = raw(uyvy, "yuv422", stamp)
+        m.width = 4
+        np.testing.assert_allclose(tool.decode_image(m), 128, atol=2)
+        # Unsupported and truncated messages are errors, not crashes.
+        m = raw(a, "32FC1", stamp)
+        self.assertRaises(ValueError, tool.decode_image, m)
+        m = raw(a, "bgr8", stamp)
+        m.data = m.data[:100]
+        self.assertRaises(ValueError, tool.decode_image, m)
+
     def test_max_and_errors(self):
         out = os.path.join(self.tmp, "max")
         self.assertIn("wrote 2 of 5 frames", self.run_tool(self.bag, "--out", out, "--max", "2"))
