@@ -28,6 +28,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -58,7 +59,16 @@ namespace {
 
 using cotton_rover::tools::msSince;
 
-const std::string kPackageDir = COTTON_ROVER_SOURCE_DIR;
+/// The package directory, symlinks resolved (the workspace links it as .ws/src/cotton_rover).
+std::string packageDir() {
+  static const std::string dir = [] {
+    char* real = realpath(COTTON_ROVER_SOURCE_DIR, nullptr);
+    const std::string d = real ? real : COTTON_ROVER_SOURCE_DIR;
+    free(real);
+    return d;
+  }();
+  return dir;
+}
 using Options = tools::EvalOptions;
 
 int usage(const std::string& error) {
@@ -101,7 +111,7 @@ namespace tools {
 
 std::string userPath(const std::string& path) {
   if (path.empty() || path.front() == '/' || exists(path)) return path;
-  return resolvePath(path, kPackageDir);
+  return resolvePath(path, packageDir());
 }
 
 bool loadConfig(const EvalOptions& o, BollPerceptionParams& params, std::string* config_path) {
@@ -120,7 +130,7 @@ bool loadConfig(const EvalOptions& o, BollPerceptionParams& params, std::string*
   }
   // The config's model paths are relative to the package directory (as the node reads them);
   // a --model prefix from the command line is the user's path.
-  params.detector = resolveModelPaths(params.detector, kPackageDir);
+  params.detector = resolveModelPaths(params.detector, packageDir());
   if (!o.model.empty()) {
     const std::string prefix = exists(o.model + ".cfg") ? o.model : userPath(o.model);
     params.detector.model_cfg = prefix + ".cfg";

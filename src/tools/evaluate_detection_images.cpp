@@ -281,7 +281,11 @@ int runImages(const EvalOptions& o) {
               << (labels.malformed ? labels.first_malformed : ignore_stats.first_malformed) << ")\n";
   if (!m.excluded_truths.empty()) {
     std::cout << "excluded    label boxes of classes not evaluated (not counted):";
-    for (const auto& [cls, n] : m.excluded_truths) std::cout << " class " << cls << ": " << n << ";";
+    const char* sep = " ";
+    for (const auto& [cls, n] : m.excluded_truths) {
+      std::cout << sep << "class " << cls << ": " << n;
+      sep = ", ";
+    }
     std::cout << "\n";
   }
   if (multi_class) {
