@@ -145,6 +145,7 @@ class BollDetectorNode {
     s.add("frames rejected", rejected_);
     s.add("detections in the last frame", last_count_);
     s.add("processing time of the last frame [s]", last_seconds_);
+    s.add("OpenCV DNN backend/target", perception_->detector()->backendDescription());
   }
 
   cp::BollDetectorConfig cfg_;
@@ -183,9 +184,13 @@ int main(int argc, char** argv) {
     ROS_FATAL("boll_detector: cannot load the model: %s", e.what());
     return 1;
   }
-  ROS_INFO("boll_detector: model %s (%s), positions in %s, tracking in %s",
+  const std::string backend = perception->detector()->backendDescription();
+  ROS_INFO("boll_detector: model %s (%s), confidence %g, OpenCV DNN %s, positions in %s, tracking in %s",
            cfg.perception.detector.model_cfg.c_str(), cfg.perception.detector.model_weights.c_str(),
-           cfg.target_frame.c_str(), cfg.odom_frame.c_str());
+           cfg.perception.detector.confidence_threshold, backend.c_str(), cfg.target_frame.c_str(),
+           cfg.odom_frame.c_str());
+  if (backend.find("not available") != std::string::npos)
+    ROS_WARN("boll_detector: %s", backend.c_str());
   BollDetectorNode node(nh, cfg, std::move(perception));
   ros::spin();
   return 0;
