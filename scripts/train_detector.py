@@ -319,6 +319,10 @@ def parse_args(argv):
         for k, v in PRESETS[preset].items():
             if k not in explicit:
                 setattr(a, k, v)
+        if "data" not in explicit:  # the real photographs of the CC BY set, when present
+            a.data = [d for d in [os.path.join(CCBY, "train")] if os.path.isdir(d)]
+            if "real_fraction" not in explicit:
+                a.real_fraction = 0.25
     a.preset = preset
     if a.out is None:
         p.error("--out PREFIX is needed without a --preset")
