@@ -1,9 +1,13 @@
-"""Fine-tuning on real photographs, as a user adapting the detector to their own field does:
-train_detector.py --data (YOLO polygons, two classes in the labels) --init the shipped fast
-model, a few field scenes mixed in (--real-fraction), the confidence chosen on the user's
-validation split, the export checked against OpenCV, and the before / after figures printed.
+"""The field-adaptation chain of docs/detection_training.md on a few real photographs
+(test/data/real_bolls_mini, CC BY 4.0): the frames are recorded into a bag, scripts/extract_frames
+takes them out with pre-labels from the shipped model, a person's corrections replace the
+pre-labels (here: the set's own polygon labels, two classes, "cluster" among them), and
+train_detector.py --data --init fine-tunes the shipped fast model with a few field scenes mixed
+in (--real-fraction), chooses the confidence on the user's validation split, checks the export
+against OpenCV and prints the before / after figures.  Also: the field scenes are deterministic
+and their boxes hold lint.
 
-  /usr/bin/python3 test/python/test_train_real.py
+  /usr/bin/python3 test/python/test_field_adaptation.py
 """
 
 import os
@@ -18,17 +22,49 @@ REPO = os.path.dirname(os.path.dirname(HERE))
 MINI = os.path.join(REPO, "test", "data", "real_bolls_mini")
 sys.path.insert(0, os.path.join(REPO, "scripts"))
 
+import cv2  # noqa: E402
 import numpy as np  # noqa: E402
 
 from detector import darknet, scene  # noqa: E402
 
 
 class TrainRealTest(unittest.TestCase):
-    def test_fine_tune_on_real_images(self):
+    def test_bag_to_fine_tuned_model(self):
+        import rosbag
+        import rospy
+        from sensor_msgs.msg import Image
         with tempfile.TemporaryDirectory() as tmp:
-            out = os.path.join(tmp, "mine")
+            # 1. A "field run": the training photographs as left-camera frames in a bag.
+            bag_path = os.path.join(tmp, "field.bag")
+            stems = sorted(os.path.splitext(f)[0] for f in os.listdir(os.path.join(MINI, "train", "images")))
+            with rosbag.Bag(bag_path, "w") as bag:
+                for i, stem in enumerate(stems):
+                    img = cv2.imread(os.path.join(MINI, "train", "images", stem + ".jpg"))
+                    m = Image()
+                    m.header.stamp = rospy.Time(100 + i)
+                    m.height, m.width = img.shape[:2]
+                    m.encoding, m.step = "bgr8", img.shape[1] * 3
+                    m.data = img.tobytes()
+                    bag.write("/camera/left/image_raw", m, m.header.stamp)
+            # 2. Frames out, pre-labelled by the shipped fast model.
+            mine = os.path.join(tmp, "mine")
+            res = subprocess.run([sys.executable, os.path.join(REPO, "scripts", "extract_frames"), bag_path,
+                                  "--out", mine, "--prelabel", os.path.join(REPO, "config", "boll_detector.yaml")],
+                                 stdout=subprocess.PIPE, stderr=subprocess.STDOUT, universal_newlines=True, timeout=300)
+            self.assertEqual(res.returncode, 0, res.stdout[-2000:])
+            frames = sorted(os.listdir(os.path.join(mine, "images")))
+            self.assertEqual(len(frames), len(stems))
+            self.assertTrue(os.path.exists(os.path.join(mine, "classes.txt")))
+            # 3. The person's corrections (frames are named by stamp, in bag order).
+            for frame, stem in zip(frames, stems):
+                lab = os.path.join(mine, "labels", os.path.splitext(frame)[0] + ".txt")
+                self.assertTrue(os.path.exists(lab))
+                with open(os.path.join(MINI, "train", "labels", stem + ".txt")) as src, open(lab, "w") as dst:
+                    dst.write(src.read())
+            # 4. Fine-tune the shipped model on them.
+            out = os.path.join(tmp, "mine_model")
             cmd = [sys.executable, os.path.join(REPO, "scripts", "train_detector.py"),
-                   "--data", os.path.join(MINI, "train"), "--val-data", os.path.join(MINI, "valid"),
+                   "--data", mine, "--val-data", os.path.join(MINI, "valid"),
                    "--eval-data", os.path.join(MINI, "valid"), "--eval-render", "0",
                    "--init", os.path.join(REPO, "config", "models", "boll_tiny"),
                    "--scenes", "6", "--boll-crops", os.path.join(MINI, "train"), "--real-fraction", "0.5",
