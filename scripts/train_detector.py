@@ -240,7 +240,8 @@ CCBY = os.path.join(os.path.dirname(REPO), "shared", "data", "real_bolls_ccby")
 # `--preset field` config/models/boll_field.  Options given on the command line win.
 PRESETS = {
     "fast": dict(out=os.path.join(REPO, "config", "models", "boll_tiny"), render=600, scenes=600,
-                 backbone="coco", epochs=30, crop=256, zoom=[0.6, 1.5], threads=1, freeze=0),
+                 backbone="coco", epochs=30, crop=256, zoom=[0.6, 1.5], threads=1, freeze=0, val_scenes=0,
+                 min_precision=0.95),
     "field": dict(out=os.path.join(REPO, "config", "models", "boll_field"), render=600, scenes=600,
                   pretrained="coco", net_width=608, net_height=608, epochs=6, crop=320, batch=8,
                   crops_per_image=1, zoom=[0.5, 1.6], lr=1e-3, threads=1, freeze=4, ema=0.998,
