@@ -39,7 +39,7 @@ sys.path.insert(0, HERE)
 
 from detector import augment, darknet, data, loss as yloss, metrics, model as dmodel  # noqa: E402
 from detector.sources import (RULE_ARGS, coco_prefix, find_render_tool, kmeans_anchors, n_anchors,  # noqa: E402
-                              pretrained_model, render, scenes)
+                              pretrained_model, render, scenes, add_stride8_head)
 
 
 
@@ -291,6 +291,8 @@ def parse_args(argv):
     p.add_argument("--backbone", default=None, help="darknet PREFIX (or 'coco') whose leading convolutions "
                    "initialise the boll_tiny architecture's where the shapes match")
     p.add_argument("--freeze", type=int, default=0, help="freeze the first N sections (default 0)")
+    p.add_argument("--third-head", action="store_true", help="add a stride-8 [yolo] head to a two-head "
+                   "YOLOv3-tiny model (--pretrained or --init), as darknet's yolov3-tiny-3l: small bolls")
     p.add_argument("--net-width", type=int, default=640, help="network input width, multiple of 32 (640)")
     p.add_argument("--net-height", type=int, default=352, help="network input height, multiple of 32 (352)")
     p.add_argument("--width-mult", type=float, default=1.0, help="channel multiplier (1.0)")
@@ -453,6 +455,14 @@ def main(argv=None):
                     dst.load_state_dict(s.state_dict())
                     copied += 1
                 log("== boll_tiny architecture, first %d convolutions from %s" % (copied, args.backbone))
+    if args.third_head:
+        small, _ = kmeans_anchors(samples, 9, args.seed)
+        model = add_stride8_head(model, small[:3])
+        before = {}  # another architecture: the --init figures are printed, not compared
+        log("== third [yolo] head at stride 8 (yolov3-tiny-3l), anchors %s" % small[:3])
+        if init is not None:
+            for name, es in eval_loaded:
+                before[name] = (evaluate(args.init, es, args.nms), recommended_conf(args.init, 0.5))
     n_par = sum(p.numel() for p in model.parameters())
     log("  %d parameters, input %dx%d RGB 0..1 letterboxed, first %d sections frozen" % (n_par, net_w, net_h, args.freeze))
 

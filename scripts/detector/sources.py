@@ -170,3 +170,39 @@ def coco_prefix(work):
                 with t.extractfile(m) as src, open(os.path.join(d, base), "wb") as dst:
                     dst.write(src.read())
     return prefix
+
+
+def add_stride8_head(model, small_anchors, route_from=None):
+    """`model` (a two-head YOLOv3-tiny layout) with a third [yolo] head at stride 8, as darknet's
+    yolov3-tiny-3l: route from the stride-16 head's 3x3 convolution, 1x1 convolution, upsample x2,
+    route with the backbone's stride-8 convolution, 3x3 and 1x1 convolutions.  Every existing
+    section keeps its index and weights; the new head's anchors are `small_anchors` (3 (w, h)
+    pairs appended to the anchor list).  Returns the new model."""
+    secs = [dict(s) for s in model.sections]
+    heads = [i for i, s in enumerate(secs) if s["type"] == "yolo"]
+    if len(heads) != 2:
+        raise ValueError("add_stride8_head needs a model with two [yolo] heads, not %d" % len(heads))
+    strides = model.strides
+    # The 3x3 convolution feeding the stride-16 head's 1x1 output convolution.
+    neck = heads[-1] - 2 if route_from is None else route_from
+    s8 = max(i for i, s in enumerate(secs) if s["type"] == "convolutional" and strides[i] == 8)
+    anchors = list(secs[heads[0]]["anchors"]) + [tuple(map(float, a)) for a in small_anchors]
+    classes = int(secs[heads[0]]["classes"])
+    for h in heads:
+        secs[h]["anchors"] = anchors
+    n = len(secs)
+    secs += [
+        {"type": "route", "layers": [neck - n]},
+        {"type": "convolutional", "filters": 128, "size": 1, "stride": 1},
+        {"type": "upsample", "stride": 2},
+        {"type": "route", "layers": [-1, s8]},
+        {"type": "convolutional", "filters": 128, "size": 3, "stride": 1},
+        {"type": "convolutional", "filters": 3 * (5 + classes), "size": 1, "stride": 1,
+         "batch_normalize": 0, "activation": "linear"},
+        {"type": "yolo", "mask": [len(anchors) - 3, len(anchors) - 2, len(anchors) - 1],
+         "anchors": anchors, "classes": classes},
+    ]
+    new = dmodel.DarknetModel(secs, model.width, model.height, model.channels)
+    for i, seq in darknet.conv_layers(model):
+        new.layers[i].load_state_dict(seq.state_dict())
+    return new
