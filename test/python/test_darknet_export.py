@@ -193,5 +193,48 @@ class DarknetExportTest(unittest.TestCase):
         self.assertEqual(len(data.read_labels(path, 2, 100, 200)), 2)
 
 
+def tiny_yolov3_sections(classes=1):
+    """A small YOLOv3-tiny layout: stride-1 max-pool at stride 32, heads at strides 32 and 16."""
+    c = lambda f, k=3: {"type": "convolutional", "filters": f, "size": k, "stride": 1}
+    mp = lambda st=2: {"type": "maxpool", "size": 2, "stride": st}
+    a = [(4, 4), (8, 8), (12, 12), (20, 20), (30, 30), (50, 50)]
+    out = {"type": "convolutional", "filters": 3 * (5 + classes), "size": 1, "stride": 1,
+           "batch_normalize": 0, "activation": "linear"}
+    return [c(8), mp(), c(8), mp(), c(8), mp(), c(16), mp(), c(16), mp(), c(16), mp(1), c(32),
+            c(16, 1), c(16), dict(out), {"type": "yolo", "mask": [3, 4, 5], "anchors": a, "classes": classes},
+            {"type": "route", "layers": [-4]}, c(8, 1), {"type": "upsample", "stride": 2},
+            {"type": "route", "layers": [-1, 8]}, c(16), dict(out),
+            {"type": "yolo", "mask": [0, 1, 2], "anchors": a, "classes": classes}]
+
+
+class ReaderTest(unittest.TestCase):
+    def test_stride1_maxpool_and_third_head_match_opencv(self):
+        from detector import sources
+        torch.manual_seed(5)
+        m = dmodel.DarknetModel(tiny_yolov3_sections(), 128, 96).eval()
+        self.assertEqual(m.strides[11], 32)  # maxpool size 2 stride 1 keeps the size
+        m3 = sources.add_stride8_head(m, [(2, 2), (3, 3), (5, 5)]).eval()
+        self.assertEqual([m3.strides[h] for h in m3.heads], [32, 16, 8])
+        with tempfile.TemporaryDirectory() as tmp:
+            for model in (m, m3):
+                prefix = os.path.join(tmp, "t%d" % len(model.heads))
+                darknet.export(model, prefix, ["boll"], yolo_thresh=0.0)
+                back = darknet.load_model(prefix)  # the reader: cfg + weights -> torch
+                img = np.random.default_rng(2).integers(0, 256, size=(96, 128, 3), dtype=np.uint8)
+                x = torch.from_numpy(img[:, :, ::-1].astype(np.float32).transpose(2, 0, 1)[None].copy() / 255.0)
+                with torch.no_grad():
+                    ref = dmodel.decode_heads(model, model(x))[0].numpy()
+                    again = dmodel.decode_heads(back, back(x))[0].numpy()
+                got, _ = darknet.CvDetector(prefix).forward_image(img)
+                self.assertEqual(got.shape, ref.shape)
+                self.assertLess(np.abs(got - ref).max(), 1e-4)
+                self.assertLess(np.abs(again - ref).max(), 1e-6)
+            # The old heads are untouched by the added one.
+            with torch.no_grad():
+                a = dmodel.decode_heads(m, m(x))[0].numpy()
+                b = dmodel.decode_heads(m3, m3(x))[0].numpy()
+            np.testing.assert_allclose(b[:len(a), :4], a[:, :4], atol=1e-5)
+
+
 if __name__ == "__main__":
     unittest.main()
