@@ -458,11 +458,7 @@ def main(argv=None):
     if args.third_head:
         small, _ = kmeans_anchors(samples, 9, args.seed)
         model = add_stride8_head(model, small[:3])
-        before = {}  # another architecture: the --init figures are printed, not compared
         log("== third [yolo] head at stride 8 (yolov3-tiny-3l), anchors %s" % small[:3])
-        if init is not None:
-            for name, es in eval_loaded:
-                before[name] = (evaluate(args.init, es, args.nms), recommended_conf(args.init, 0.5))
     n_par = sum(p.numel() for p in model.parameters())
     log("  %d parameters, input %dx%d RGB 0..1 letterboxed, first %d sections frozen" % (n_par, net_w, net_h, args.freeze))
 
