@@ -38,13 +38,8 @@ REPO = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
 
 from detector import augment, darknet, data, loss as yloss, metrics, model as dmodel  # noqa: E402
-from detector.sources import (RULE_ARGS, coco_prefix, find_render_tool, kmeans_anchors, n_anchors,  # noqa: E402
-                              pretrained_model, render, scenes, add_stride8_head)
-
-
-
-def log(*a):
-    print(*a, flush=True)
+from detector.sources import (RULE_ARGS, add_stride8_head, coco_prefix, copy_convs, find_render_tool,  # noqa: E402
+                              kmeans_anchors, log, n_anchors, pretrained_model, render, scenes)
 
 
 # ------------------------------------------------------------------------------------ data
@@ -447,13 +442,7 @@ def main(argv=None):
         else:
             model = dmodel.DarknetModel(dmodel.boll_tiny_sections(anchors, len(names), args.width_mult), net_w, net_h)
             if args.backbone:
-                src = darknet.load_model(args.backbone)
-                copied = 0
-                for (_, dst), (_, s) in zip(darknet.conv_layers(model), darknet.conv_layers(src)):
-                    if dst[0].weight.shape != s[0].weight.shape:
-                        break
-                    dst.load_state_dict(s.state_dict())
-                    copied += 1
+                copied = copy_convs(model, darknet.load_model(args.backbone), leading_only=True)
                 log("== boll_tiny architecture, first %d convolutions from %s" % (copied, args.backbone))
     if args.third_head:
         small, _ = kmeans_anchors(samples, 9, args.seed)

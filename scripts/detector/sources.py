@@ -131,14 +131,23 @@ def pretrained_model(prefix, anchors, classes, net_w, net_h):
                 sys.exit("train_detector: %s needs %d anchors" % (prefix, max(sec["mask"]) + 1))
             sections[i - 1]["filters"] = len(sec["mask"]) * (5 + classes)
     model = dmodel.DarknetModel(sections, net_w, net_h)
-    copied = fresh = 0
-    for (i, dst), (_, s) in zip(darknet.conv_layers(model), darknet.conv_layers(src)):
-        if dst[0].weight.shape == s[0].weight.shape:
-            dst.load_state_dict(s.state_dict())
-            copied += 1
-        else:
-            fresh += 1
-    return model, copied, fresh
+    copied = copy_convs(model, src)
+    return model, copied, len(darknet.conv_layers(model)) - copied
+
+
+def copy_convs(dst, src, leading_only=False):
+    """Copy the weights (and BN statistics) of src's convolutions into dst's, pairing them in cfg
+    order and skipping pairs whose shapes differ; with `leading_only` stop at the first such pair
+    (a backbone).  Returns how many were copied."""
+    copied = 0
+    for (_, d), (_, s) in zip(darknet.conv_layers(dst), darknet.conv_layers(src)):
+        if d[0].weight.shape != s[0].weight.shape:
+            if leading_only:
+                break
+            continue
+        d.load_state_dict(s.state_dict())
+        copied += 1
+    return copied
 
 
 def n_anchors(prefix):
@@ -203,6 +212,5 @@ def add_stride8_head(model, small_anchors, route_from=None):
          "anchors": anchors, "classes": classes},
     ]
     new = dmodel.DarknetModel(secs, model.width, model.height, model.channels)
-    for i, seq in darknet.conv_layers(model):
-        new.layers[i].load_state_dict(seq.state_dict())
+    copy_convs(new, model)  # the existing convolutions come first, in the same order
     return new
