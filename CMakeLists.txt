@@ -468,6 +468,7 @@ if(CATKIN_ENABLE_TESTING)
     test/unit/test_task_harvest.cpp
     test/unit/test_task_harvest_loop.cpp
     test/unit/test_task_harvest_safety.cpp
+    test/unit/test_task_pick_evidence.cpp
     test/unit/test_task_state_machine.cpp
   )
   target_link_libraries(test_task ${PROJECT_NAME}_config ${PROJECT_NAME}_task GTest::gtest_main)

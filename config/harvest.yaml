@@ -42,11 +42,16 @@ vacuum_build_time: 0.8                     # the vacuum must have been on this l
 keep_vacuum_on: true                       # keep suction on between picks while candidates remain within vacuum_hold_distance default true, one of true | false
 vacuum_hold_distance: 0.3                  # along x distance of the remaining candidates that keeps the vacuum on [m] default 0.3, range [0, 5]
 brush: true                                # run the brush roll while picking default true, one of true | false
-# --- pick confirmation from the next fresh frames (no ground truth)
+# --- pick verification from the next fresh frames that show the boll's place (no ground truth)
 verify_frames: 2                           # fresh frames without the boll near its position before it counts as picked [frames] default 2, range [1, 20]
 verify_radius: 0.04                        # a detection this close to a picked boll's position means it is still there [m] default 0.04, range [0.005, 0.3]
 verify_delay: 0.0                          # verification frames must be stamped this long after the retract [s] default 0.0, range [0, 5]
 verify_in_background: true                 # start the next boll at the same stop while frames confirm the last pick default true, one of true | false
+verify_view_half_length: 0.3               # a frame shows a boll's place when it lies within this along x of the camera (a frame that cannot show it says nothing) [m] default 0.3, range [0.01, 5]
+verify_timeout: 4.0                        # a pick no frame has settled this long after the retract is settled without the camera (picked on hose evidence, else uncertain) [s] default 4.0, range [0.1, 120]
+# --- pick evidence: the hose beam-break sensor (ManipulatorStatus/hose_count)
+hose_sensor: true                          # the hose beam-break sensor is fitted: a boll counts as picked only when it passes it; false = camera only (a boll gone from the frames counts as picked: less trustworthy) default true, one of true | false
+hose_grace: 0.6                            # hose counts this long after the retract still belong to that pick (transit, status period) [s] default 0.6, range [0, 5]
 # --- timing, timeouts and safety
 frame_settle: 0.0                          # after the rover stops, frames stamped this much later count as fresh [s] default 0.0, range [0, 5]
 frame_timeout: 1.5                         # LOOK waits at most this for a fresh frame [s] default 1.5, range [0.1, 30]

@@ -11,7 +11,10 @@ bool estop
 string fault                    # non-empty when the machine aborted on a fault
 uint32 bolls_detected           # distinct tracked bolls seen
 uint32 bolls_attempted          # picks started (reached)
-uint32 bolls_picked             # picks confirmed
-uint32 bolls_failed             # picks given up on
+uint32 bolls_picked             # bolls that passed the hose sensor (hose_sensor: true), or that left
+                                # their place in the frames (hose_sensor: false, camera only)
+uint32 bolls_failed             # bolls given up on after max_attempts, still on the plant
+uint32 bolls_dropped            # bolls that left their place without passing the hose (knocked off)
+uint32 bolls_uncertain          # picks neither the hose nor the frames could settle
 float32 distance_travelled      # [m]
 float32 elapsed                 # since start [s]

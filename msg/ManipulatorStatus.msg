@@ -23,3 +23,5 @@ bool vertical_home_switch
 bool vertical_end_switch
 bool vacuum                     # vacuum relay output
 bool brush                      # brush motor output
+uint32 hose_count               # bolls counted by the hose beam-break sensor (the positive evidence of a
+                                # pick): cumulative, never goes back while the bridge runs

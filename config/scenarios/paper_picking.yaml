@@ -105,6 +105,8 @@ manipulator:
   default_speed: 0.5  # belt speed when max_speed = 0 (estimate) [m/s] default 0.5, range [0.01, 5]
   watchdog_timeout: 0.25  # stop and vacuum/brush off without a command for this long; 0 = off (ManipulatorStatus.msg: 0.25) [s] default 0.25, range [0, 10]
   vacuum_time_constant: 0.5  # suction build-up lag (estimate) [s] default 0.5, range [0.01, 10]
+  hose_transit_time: 0.15  # a picked boll's travel from the nozzle to the hose beam-break sensor (estimate) [s] default 0.15, range [0, 5]
+  hose_pulse_time: 0.03  # beam interrupted while a boll passes the sensor; the firmware needs >= 3 ms (estimate) [s] default 0.03, range [0.004, 1]
 pick:
   capture_distance: 0.04  # nozzle centre to boll surface distance at which suction engages the boll (estimate) [m] default 0.04, range [0, 0.5]
   dwell_time: 0.5  # engaged time before the pick resolves (estimate) [s] default 0.5, range [0, 10]

@@ -109,6 +109,16 @@ uint8_t ManipulatorCore::stepTick() {
 
 void ManipulatorCore::switchTick(const Switches& sw) {
   switches_ = sw;
+  // Hose beam: a debounced change to blocked is one boll through the hose.
+  if (sw.hose_beam_blocked != hose_blocked_) {
+    if (++hose_run_ >= kHoseDebounceTicks) {
+      hose_blocked_ = sw.hose_beam_blocked;
+      hose_run_ = 0;
+      if (hose_blocked_) ++hose_count_;
+    }
+  } else {
+    hose_run_ = 0;
+  }
   const bool home[2] = {sw.horizontal_home, sw.vertical_home};
   const bool end[2] = {sw.horizontal_end, sw.vertical_end};
   for (uint8_t a = 0; a < 2; ++a) {
@@ -148,6 +158,7 @@ protocol::ManipulatorStatus ManipulatorCore::status(uint32_t now_ms, uint16_t rx
   s.vertical_position_steps = axes_[1].position();
   s.uptime_ms = now_ms;
   s.rx_errors = rx_errors;
+  s.hose_count = hose_count_;
   return s;
 }
 

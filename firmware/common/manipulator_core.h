@@ -20,7 +20,13 @@ struct Switches {
   bool horizontal_end = false;
   bool vertical_home = false;
   bool vertical_end = false;
+  /// Hose beam-break sensor: true = beam interrupted (a boll or lint passing).
+  bool hose_beam_blocked = false;
 };
+
+/// Debounce of the hose beam-break input, in 1 kHz switch ticks: the beam must read blocked
+/// (or clear) this many ticks in a row to change state; each change to blocked counts a boll.
+constexpr uint8_t kHoseDebounceTicks = 3;
 
 struct ManipulatorConfig {
   int32_t horizontal_travel_steps = protocol::kHorizontalTravelSteps;
@@ -55,6 +61,8 @@ class ManipulatorCore {
   bool homed() const { return homed_[0] && homed_[1]; }
   bool busy() const { return axes_[0].busy() || axes_[1].busy() || homing_[0] || homing_[1]; }
   uint16_t faults() const { return faults_; }
+  /// Bolls counted by the hose beam-break sensor since boot (wraps).
+  uint16_t hoseCount() const { return hose_count_; }
 
  private:
   static uint16_t mmsToSps(uint16_t mm_s);
@@ -73,6 +81,9 @@ class ManipulatorCore {
   uint16_t faults_ = protocol::manipulator_fault::kWatchdog | protocol::manipulator_fault::kNotHomed;
   Switches switches_;
   CommandWatchdog watchdog_;
+  bool hose_blocked_ = false;  ///< debounced beam state
+  uint8_t hose_run_ = 0;       ///< ticks in a row the raw input has differed from it
+  uint16_t hose_count_ = 0;
 };
 
 }  // namespace firmware

@@ -24,6 +24,8 @@ constexpr uint8_t kPinHorizontalHome = 32;  // PC5, pull-up; NC switch to GND: h
 constexpr uint8_t kPinHorizontalEnd = 33;   // PC4
 constexpr uint8_t kPinVerticalHome = 34;    // PC3
 constexpr uint8_t kPinVerticalEnd = 35;     // PC2
+constexpr uint8_t kPinHoseBeam = 36;        // PC1, pull-up; IR beam-break receiver (open collector):
+                                            // low = beam interrupted, high = clear or unplugged
 constexpr uint8_t kPinVacuum = 40;          // PG1, high = vacuum relay on
 constexpr uint8_t kPinBrush = 41;           // PG0, high = brush motor on
 constexpr uint8_t kPinLed = 13;             // PB7, on = busy
@@ -54,6 +56,7 @@ Switches readSwitches() {
   s.horizontal_end = (c & _BV(PC4)) != 0;
   s.vertical_home = (c & _BV(PC3)) != 0;
   s.vertical_end = (c & _BV(PC2)) != 0;
+  s.hose_beam_blocked = (c & _BV(PC1)) == 0;
   return s;
 }
 
@@ -110,7 +113,7 @@ void setup() {
     digitalWrite(p, LOW);
   }
   const uint8_t ins[] = {kPinEstop, kPinHorizontalHome, kPinHorizontalEnd, kPinVerticalHome,
-                         kPinVerticalEnd};
+                         kPinVerticalEnd, kPinHoseBeam};
   for (uint8_t p : ins) pinMode(p, INPUT_PULLUP);
   Serial.begin(protocol::kDefaultBaud);
   g_link.sendHello(g_reset_flags);

@@ -287,6 +287,7 @@ void manipulatorProof(const std::string& dir) {
   Harness sim(dir + "/simavr_harness", dir + "/manipulator_controller.elf");
   Link link(sim.pty());
   for (const char* pin : {"C0", "C5", "C4", "C3", "C2"}) sim.cmd(std::string("pin ") + pin + " 0");
+  sim.cmd("pin C1 1");  // hose beam clear
   commonLinkChecks(link, Device::kManipulator);
   ManipulatorCommand c;
   c.sequence = 1;
@@ -310,6 +311,20 @@ void manipulatorProof(const std::string& dir) {
   CHECK((link.ms.flags & ManipulatorStatus::kFlagHomed) && !(link.ms.flags & ManipulatorStatus::kFlagBusy) &&
             link.ms.horizontal_position_steps == 0 && link.ms.vertical_position_steps == 0,
         "home switches: homed, positions zeroed, faults=0x%x", link.ms.faults);
+
+  const unsigned hose0 = link.ms.hose_count;
+  for (int boll = 0; boll < 2; ++boll) {  // two bolls through the hose, 50 ms each
+    sim.cmd("pin C1 0");
+    link.send(c);
+    link.pump(0.05);
+    sim.cmd("pin C1 1");
+    link.send(c);
+    link.pump(0.05);
+  }
+  link.send(c);
+  link.pump(0.1);
+  CHECK(link.ms.hose_count - hose0 == 2u, "hose beam-break on PC1: %u bolls counted, 2 passed",
+        static_cast<unsigned>(link.ms.hose_count - hose0));
 
   const long h0 = sim.value("count A4"), v0 = sim.value("count A6");
   c.sequence = 3;

@@ -243,6 +243,7 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
       in.manip.vertical = manip.vertical_position;
       in.manip.vacuum = manip.vacuum;
       in.manip.brush = manip.brush;
+      in.manip.hose_count = manip.hose_count;
       in.manip.stamp = manip.stamp_ns * 1e-9;
     }
     const task::HarvestOutputs out = machine.update(in);

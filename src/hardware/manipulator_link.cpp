@@ -160,6 +160,14 @@ void ManipulatorLink::onFrame(const protocol::Frame& f, double now) {
   }
   status_ = manipulatorStatusToSi(s);
   status_.stamp = now;
+  // Hose count: unwrap the 16-bit counter; a reboot (uptime going back) restarts it from 0.
+  if (!have_hose_) hose_total_ = s.hose_count;
+  else if (s.uptime_ms < hose_uptime_ms_) hose_total_ += s.hose_count;
+  else hose_total_ += static_cast<uint16_t>(s.hose_count - hose_raw_);
+  have_hose_ = true;
+  hose_raw_ = s.hose_count;
+  hose_uptime_ms_ = s.uptime_ms;
+  status_.hose_count = hose_total_;
   status_open_ = link_.openCount();
   new_status_ = true;
 }

@@ -37,6 +37,7 @@ firmware::Switches switchesFromSim(const sim::ManipulatorSwitches& sw) {
   s.horizontal_end = sw.horizontal_end;
   s.vertical_home = sw.vertical_home;
   s.vertical_end = sw.vertical_end;
+  s.hose_beam_blocked = sw.hose_beam_blocked;
   return s;
 }
 

@@ -38,6 +38,7 @@ cotton_rover::ManipulatorStatus toMsg(const ch::ManipulatorStatusSi& s, double n
   m.vertical_end_switch = s.vertical_end_switch;
   m.vacuum = s.vacuum;
   m.brush = s.brush;
+  m.hose_count = s.hose_count;
   return m;
 }
 

@@ -85,6 +85,7 @@ inline ManipulatorStatus toMsg(const sim::ManipulatorControllerStatus& s, double
   m.vertical_end_switch = s.switches.vertical_end;
   m.vacuum = s.vacuum;
   m.brush = s.brush;
+  m.hose_count = s.hose_count;
   return m;
 }
 

@@ -30,6 +30,7 @@ inline task::ManipulatorInput fromMsg(const ManipulatorStatus& m) {
   in.vertical = m.vertical_position;
   in.vacuum = m.vacuum;
   in.brush = m.brush;
+  in.hose_count = m.hose_count;
   in.stamp = m.header.stamp.toSec();
   if (!std::isfinite(in.horizontal) || !std::isfinite(in.vertical)) in.valid = false;
   return in;
@@ -99,6 +100,8 @@ inline HarvestState toMsg(const task::HarvestStatus& s, const ros::Time& stamp) 
   m.bolls_attempted = s.bolls_attempted;
   m.bolls_picked = s.bolls_picked;
   m.bolls_failed = s.bolls_failed;
+  m.bolls_dropped = s.bolls_dropped;
+  m.bolls_uncertain = s.bolls_uncertain;
   m.distance_travelled = std::isfinite(s.distance_travelled) ? static_cast<float>(s.distance_travelled) : 0.0f;
   m.elapsed = std::isfinite(s.elapsed) ? static_cast<float>(s.elapsed) : 0.0f;
   return m;

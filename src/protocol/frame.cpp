@@ -17,7 +17,7 @@ int expectedPayloadLength(uint8_t type) {
     case MsgType::kDriveCommand: return 11;
     case MsgType::kDriveStatus: return 32;
     case MsgType::kManipulatorCommand: return 14;
-    case MsgType::kManipulatorStatus: return 19;
+    case MsgType::kManipulatorStatus: return 21;
   }
   return -1;
 }

@@ -177,6 +177,7 @@ size_t encode(const ManipulatorStatus& m, uint8_t* out, size_t out_size) {
                       putI32(p + 9, v.vertical_position_steps);
                       putU32(p + 13, v.uptime_ms);
                       putU16(p + 17, v.rx_errors);
+                      putU16(p + 19, v.hose_count);
                     });
 }
 
@@ -272,6 +273,7 @@ ErrorCode decode(const Frame& f, ManipulatorStatus& m) {
   m.vertical_position_steps = getI32(p + 9);
   m.uptime_ms = getU32(p + 13);
   m.rx_errors = getU16(p + 17);
+  m.hose_count = getU16(p + 19);
   return validate(m);
 }
 

@@ -228,6 +228,8 @@ ManipulatorActuatorInputs ManipulatorControllerModel::update(int64_t now_ns, dou
   status_.horizontal_position = axes_[0].position / axes_[0].spm;
   status_.vertical_position = axes_[1].position / axes_[1].spm;
   status_.switches = sw;
+  if (sw.hose_beam_blocked && !hose_blocked_) ++status_.hose_count;  // as the firmware, without debounce
+  hose_blocked_ = sw.hose_beam_blocked;
   status_.vacuum = vacuum_;
   status_.brush = brush_;
   return out;

@@ -66,7 +66,10 @@ void PickModel::step(int64_t now_ns, double dt, const Eigen::Vector3d& nozzle, d
       ev.probability = pickProbability(params_, e.min_error, b.diameter, b.adhesion, b.attempts, brush, suction);
       ev.success = rng_.bernoulli(ev.probability);
       ++b.attempts;
-      if (ev.success) b.state = BollState::kPicked;
+      if (ev.success) {
+        b.state = BollState::kPicked;
+        ++successes_;
+      }
       else if (rng_.bernoulli(params_.drop_probability)) b.state = BollState::kDropped;
       else b.state = BollState::kReached;
       ev.result = b.state;

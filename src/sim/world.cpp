@@ -1,6 +1,7 @@
 // The simulated world (see world.h).
 #include "cotton_rover/sim/world.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -148,7 +149,7 @@ void World::step() {
     next_ctrl_ns_ += drive_ctrl_->periodNs();
     if (next_ctrl_ns_ <= time_ns_) next_ctrl_ns_ = time_ns_ + drive_ctrl_->periodNs();
   }
-  if (!external_manip_) manip_in_ = manip_ctrl_->update(time_ns_, dt, manip_->switches());
+  if (!external_manip_) manip_in_ = manip_ctrl_->update(time_ns_, dt, manipulatorSwitches());
 
   // Physics.
   const Eigen::Vector3d p0(drive_->state().front.x, drive_->state().front.y, drive_->state().z);
@@ -169,8 +170,25 @@ void World::step() {
   omega_ = w;
 
   // End-effector against the bolls.
+  const size_t picked_before = pick_->successes();
   pick_->step(time_ns_, dt, truth().nozzle_in_map, manip_->suction(), manip_->brush(), *field_);
+  // Each picked boll interrupts the hose's beam once, after its transit; bolls queue in the hose.
+  const int64_t transit = static_cast<int64_t>(std::llround(params_.manipulator.hose_transit_time * 1e9));
+  const int64_t pulse = static_cast<int64_t>(std::llround(params_.manipulator.hose_pulse_time * 1e9));
+  for (size_t k = picked_before; k < pick_->successes(); ++k) {
+    int64_t start = time_ns_ + transit;
+    if (!hose_pulses_.empty()) start = std::max(start, hose_pulses_.back().second + pulse);
+    hose_pulses_.emplace_back(start, start + pulse);
+  }
+  while (!hose_pulses_.empty() && hose_pulses_.front().second <= time_ns_) hose_pulses_.erase(hose_pulses_.begin());
   sampleSensors();
+}
+
+ManipulatorSwitches World::manipulatorSwitches() const {
+  ManipulatorSwitches s = manip_->switches();
+  for (const auto& p : hose_pulses_)
+    if (time_ns_ >= p.first && time_ns_ < p.second) s.hose_beam_blocked = true;
+  return s;
 }
 
 void World::advance(double seconds) {

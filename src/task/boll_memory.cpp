@@ -20,6 +20,8 @@ const char* bollStatusName(BollRecord::Status s) {
     case BollRecord::Status::kPicked: return "picked";
     case BollRecord::Status::kGivenUp: return "given up";
     case BollRecord::Status::kSkipped: return "skipped";
+    case BollRecord::Status::kDropped: return "dropped";
+    case BollRecord::Status::kUncertain: return "uncertain";
   }
   return "?";
 }
@@ -106,6 +108,7 @@ FrameUpdate BollMemory::addFrame(const std::vector<BollTarget>& bolls, double st
   FrameUpdate out;
   if (!std::isfinite(stamp) || stamp <= last_frame_) return out;
   last_frame_ = stamp;
+  reappeared_.clear();
   double s0 = progressAt(stamp);
   if (!std::isfinite(s0)) s0 = 0.0;
   struct Det {
@@ -124,7 +127,7 @@ FrameUpdate BollMemory::addFrame(const std::vector<BollTarget>& bolls, double st
     const double v = b.position.z() + params_.pick_offset[2];
     dets.push_back({b.id, along, h, v});
     BollRecord* r = find(b.id);
-    if (!r) r = adoptTrack(b.id, along, h, v, bolls);
+    if (!r) r = adoptTrack(b.id, along, h, v, bolls);  // its own track seen again: a tracker ghost
     if (!r) {
       records_.emplace_back();
       r = &records_.back();
@@ -162,6 +165,20 @@ FrameUpdate BollMemory::addFrame(const std::vector<BollTarget>& bolls, double st
       }
     }
     BollRecord* r = find(p.id);
+    const bool evidence = p.hose || (r && r->hose_evidence);
+    if (!present && stamp - p.after > params_.verify_timeout) {
+      // No frame showed the place in time: the hose alone decides.
+      const bool picked = evidence && params_.hose_sensor;
+      if (r) r->status = picked ? BollRecord::Status::kPicked : BollRecord::Status::kUncertain;
+      (picked ? out.confirmed : out.uncertain).push_back(p.id);
+      pending_.erase(pending_.begin() + static_cast<long>(k));
+      continue;
+    }
+    // A frame says nothing about a place it does not show.
+    if (!present && std::fabs(p.along - s0) > params_.verify_view_half_length) {
+      ++k;
+      continue;
+    }
     if (present) {
       if (r) {
         if (r->attempts >= params_.max_attempts) {
@@ -176,13 +193,15 @@ FrameUpdate BollMemory::addFrame(const std::vector<BollTarget>& bolls, double st
       continue;
     }
     if (++p.absent >= params_.verify_frames) {
-      if (r) r->status = BollRecord::Status::kPicked;
-      out.confirmed.push_back(p.id);
+      const bool picked = evidence || !params_.hose_sensor;
+      if (r) r->status = picked ? BollRecord::Status::kPicked : BollRecord::Status::kDropped;
+      (picked ? out.confirmed : out.dropped).push_back(p.id);
       pending_.erase(pending_.begin() + static_cast<long>(k));
       continue;
     }
     ++k;
   }
+  out.reappeared = reappeared_;
   // Forget candidates unseen for long; keep the table bounded.
   records_.erase(std::remove_if(records_.begin(), records_.end(),
                                 [&](const BollRecord& r) {
@@ -225,10 +244,7 @@ BollRecord* BollMemory::adoptTrack(uint32_t id, double along, double h, double v
   for (auto& p : pending_)
     if (p.id == best->id) p.id = id;
   best->id = id;
-  // A boll confirmed picked but seen again at its place is still there: retry or give up.
-  if (best->status == BollRecord::Status::kPicked)
-    best->status = best->attempts >= params_.max_attempts ? BollRecord::Status::kGivenUp
-                                                          : BollRecord::Status::kCandidate;
+  reconsider(*best);
   return best;
 }
 
@@ -272,7 +288,27 @@ void BollMemory::startVerification(uint32_t id, double after) {
       p.absent = 0;
       return;
     }
-  pending_.push_back({id, r->along, r->horizontal, r->vertical, after, 0});
+  pending_.push_back({id, r->along, r->horizontal, r->vertical, after, 0, r->hose_evidence});
+}
+
+void BollMemory::reconsider(BollRecord& r) {
+  // A boll settled as gone but seen again at its place is still there: retry or give up.
+  using S = BollRecord::Status;
+  if (r.status != S::kPicked && r.status != S::kDropped && r.status != S::kUncertain) return;
+  reappeared_.emplace_back(r.id, r.status);
+  r.status = r.attempts >= params_.max_attempts ? S::kGivenUp : S::kCandidate;
+}
+
+void BollMemory::beginAttempt(uint32_t id) {
+  if (BollRecord* r = find(id)) r->hose_evidence = false;
+  for (auto& p : pending_)
+    if (p.id == id) p.hose = false;
+}
+
+void BollMemory::hoseEvidence(uint32_t id) {
+  if (BollRecord* r = find(id)) r->hose_evidence = true;
+  for (auto& p : pending_)
+    if (p.id == id) p.hose = true;
 }
 
 void BollMemory::markSkipped(uint32_t id) {

@@ -117,7 +117,8 @@ HarvestMachine::HarvestMachine(const HarvestParams& params) {
     }
     if (r.to == "HOMING" && r.from != "FAULT") {  // a new run
       c.memory.forgetBolls();
-      c.detected = c.attempted = c.picked = c.failed = 0;
+      c.detected = c.attempted = c.picked = c.failed = c.dropped = c.uncertain = 0;
+      c.hose_target.reset();
       c.distance = 0.0;
       c.started_at = c.now;
     }
@@ -215,6 +216,28 @@ HarvestOutputs HarvestMachine::update(const HarvestInputs& inputs) {
     if (running && std::isfinite(c.last_progress)) c.distance += std::fabs(inputs.nav.progress - c.last_progress);
     c.last_progress = inputs.nav.progress;
   }
+  // Hose sensor: each new count is a boll in the hose, the only evidence of a pick.
+  if (inputs.manip.valid) {
+    const uint32_t count = inputs.manip.hose_count;
+    if (c.hose_seen_valid && count > c.hose_seen && running && c.params.hose_sensor) {
+      const bool attributed = c.hose_target && c.now <= c.hose_until;
+      for (uint32_t k = c.hose_seen; k < count; ++k) {
+        ++c.picked;
+        if (attributed) {
+          c.memory.hoseEvidence(*c.hose_target);
+          c.event(HarvestEvent::kPickConfirmed, *c.hose_target,
+                  "boll " + std::to_string(*c.hose_target) + " picked: passed the hose sensor");
+        } else {
+          c.event(HarvestEvent::kPickConfirmed, 0, "a boll passed the hose sensor outside a pick");
+        }
+      }
+    }
+    if (count < c.hose_seen && c.hose_seen_valid)
+      c.event(HarvestEvent::kFault, 0, "hose count went back (" + std::to_string(c.hose_seen) + " -> " +
+                                           std::to_string(count) + "): bridge restarted?");
+    c.hose_seen = count;
+    c.hose_seen_valid = true;
+  }
   // A fresh frame: remember the bolls, settle pending verifications.
   if (std::isfinite(inputs.bolls_stamp) && inputs.bolls_stamp > c.memory.lastFrameStamp() &&
       inputs.bolls_stamp <= c.now + 1.0) {
@@ -224,8 +247,28 @@ HarvestOutputs HarvestMachine::update(const HarvestInputs& inputs) {
       c.event(HarvestEvent::kBollDetected, id, "boll " + std::to_string(id) + " detected");
     }
     for (uint32_t id : u.confirmed) {
+      if (c.params.hose_sensor) continue;  // counted when it passed the hose
       ++c.picked;
-      c.event(HarvestEvent::kPickConfirmed, id, "boll " + std::to_string(id) + " picked");
+      c.event(HarvestEvent::kPickConfirmed, id, "boll " + std::to_string(id) + " gone from the frames: picked");
+    }
+    for (uint32_t id : u.dropped) {
+      ++c.dropped;
+      c.event(HarvestEvent::kPickFailed, id,
+              "boll " + std::to_string(id) + " gone from its place without passing the hose: dropped");
+    }
+    for (uint32_t id : u.uncertain) {
+      ++c.uncertain;
+      c.event(HarvestEvent::kPickFailed, id,
+              "boll " + std::to_string(id) + ": neither the hose nor the frames settled the pick: uncertain");
+    }
+    for (const auto& [id, was] : u.reappeared) {
+      uint32_t* n = was == BollRecord::Status::kDropped     ? &c.dropped
+                    : was == BollRecord::Status::kUncertain ? &c.uncertain
+                    : c.params.hose_sensor                  ? nullptr  // the hose's count stands
+                                                            : &c.picked;
+      if (n && *n > 0) --*n;
+      c.event(HarvestEvent::kPickFailed, id,
+              "boll " + std::to_string(id) + " (" + bollStatusName(was) + ") seen again at its place");
     }
     for (uint32_t id : u.retry)
       c.event(HarvestEvent::kPickFailed, id, "boll " + std::to_string(id) + " still there: retry");
@@ -294,6 +337,8 @@ HarvestStatus HarvestMachine::status() const {
   s.bolls_attempted = c.attempted;
   s.bolls_picked = c.picked;
   s.bolls_failed = c.failed;
+  s.bolls_dropped = c.dropped;
+  s.bolls_uncertain = c.uncertain;
   s.distance_travelled = c.distance;
   s.elapsed = c.elapsed;
   return s;

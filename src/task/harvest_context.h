@@ -58,8 +58,14 @@ struct HarvestContext {
   bool rehome = false;  ///< a fault may have cost the axes their position: HOMING must home
   std::string fault;
 
+  // Hose evidence: the boll whose attempt the hose counts belong to, until hose_until.
+  std::optional<uint32_t> hose_target;
+  double hose_until = -std::numeric_limits<double>::infinity();
+  uint32_t hose_seen = 0;  ///< manipulator hose_count already accounted for
+  bool hose_seen_valid = false;
+
   // Counters (HarvestStatus).
-  uint32_t detected = 0, attempted = 0, picked = 0, failed = 0;
+  uint32_t detected = 0, attempted = 0, picked = 0, failed = 0, dropped = 0, uncertain = 0;
   double distance = 0.0;
   double started_at = std::numeric_limits<double>::quiet_NaN();
   double elapsed = 0.0;

@@ -387,9 +387,13 @@ class ExtendState : public ArmMoveState {
  public:
   explicit ExtendState(const HarvestParams& p) : ArmMoveState("EXTEND", {"reached"}, p.move_timeout) {}
   void onEnter(HarvestContext& c, double now) override {
-    if (c.target)
+    if (c.target) {
       c.event(HarvestEvent::kPickStarted, c.target->id,
               "pick started: " + bollText(*c.target, c.target->along - c.progress()));
+      c.memory.beginAttempt(c.target->id);
+      c.hose_target = c.target->id;  // hose counts from now on belong to this attempt
+      c.hose_until = std::numeric_limits<double>::infinity();
+    }
     ArmMoveState::onEnter(c, now);
   }
   Opt tick(HarvestContext& c, double) override {
@@ -475,14 +479,19 @@ class VerifyState : public HState {
  public:
   VerifyState() : HState("VERIFY", {"picked", "failed", "pending"}) {}
   void onEnter(HarvestContext& c, double now) override {
-    if (c.target) c.memory.startVerification(c.target->id, now + c.params.verify_delay);
+    if (!c.target) return;
+    c.memory.startVerification(c.target->id, now + c.params.verify_delay);
+    if (c.hose_target == c.target->id) c.hose_until = now + c.params.hose_grace;
   }
   Opt tick(HarvestContext& c, double) override {
     if (!c.target) return Outcome("failed", "no target");
     if (c.params.verify_in_background) return Outcome("pending", "verifying in the background");
     const BollRecord* r = c.memory.find(c.target->id);
-    if (!r || r->status == BollRecord::Status::kPicked) return Outcome("picked", "boll gone from the frames");
-    if (r->status == BollRecord::Status::kPending) return std::nullopt;
+    if (r && r->status == BollRecord::Status::kPending) return std::nullopt;
+    if (!r || r->status == BollRecord::Status::kPicked)
+      return Outcome("picked", c.params.hose_sensor ? "boll through the hose" : "boll gone from the frames");
+    if (r->status == BollRecord::Status::kDropped) return Outcome("failed", "boll gone without passing the hose");
+    if (r->status == BollRecord::Status::kUncertain) return Outcome("failed", "pick not settled");
     return Outcome("failed", "boll still there");
   }
   bool finishOnPreempt() const override { return true; }

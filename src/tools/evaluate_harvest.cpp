@@ -5,7 +5,9 @@
 //
 //   evaluate_harvest [--scenario FILE] [--navigation FILE] [--detector FILE] [--harvest FILE]
 //       [--set key=value]... [--json OUT] [--timeout S] [--latency S] [--pose-noise M]
-//       [--truth-detections] [--log]
+//       [--truth-detections] [--log] [--seeds N]
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -41,6 +43,7 @@ int usage(const std::string& error) {
   std::cerr << "usage: evaluate harvest [--scenario FILE] [--navigation FILE] [--detector FILE]\n"
                "         [--harvest FILE] [--set key=value]... [--json OUT] [--timeout S]\n"
                "         [--latency S] [--pose-noise M] [--lead-in M] [--truth-detections] [--log]\n"
+               "         [--seeds N]\n"
                "  --scenario    simulator scenario (default config/scenarios/paper_picking.yaml)\n"
                "  --navigation  navigation parameters (default config/navigation.yaml); the path is\n"
                "                generated from the scenario's rows\n"
@@ -53,7 +56,11 @@ int usage(const std::string& error) {
                "  --lead-in     path before the first row [m] (default 1.2: the rover starts 1 m before it)\n"
                "  --truth-detections  the renderer's boxes of the open bolls (visible >= 0.3) instead\n"
                "                of the detector (stereo and tracker still run): fast tuning runs\n"
-               "  --log         print every state transition\n";
+               "  --log         print every state transition\n"
+               "  --seeds N     N fields: the scenario's seed, seed+1, ... (rows regenerated for each);\n"
+               "                prints each seed's picking table, then mean and worst (default 1)\n"
+               "  --json OUT    the figures: the first seed's at the top level, and \"mean\", \"worst\"\n"
+               "                and \"seeds\" (asr, mrr, mrr_reachable, seconds_per_boll, count_error)\n";
   return 2;
 }
 
@@ -80,6 +87,52 @@ void loadWith(const std::string& file, const std::string& prefix,
   for (const auto& k : reader.used()) used[prefix + k] = true;
 }
 
+/// The figures of one seed that --seeds summarises.
+struct SeedFigures {
+  int seed = 0;
+  int present = 0, picked = 0, machine_picked = 0;
+  double asr = 0.0, mrr = 0.0, mrr_reachable = 0.0, seconds_per_boll = 0.0;
+  double count_error = 0.0;  ///< |machine's picked - true picked| / true picked (0 when both are 0)
+  bool finished = false;
+};
+
+SeedFigures figuresOf(int seed, const ev::HarvestRunResult& r) {
+  SeedFigures f;
+  f.seed = seed;
+  f.present = r.picking.present;
+  f.picked = r.picking.picked;
+  f.machine_picked = static_cast<int>(r.status.bolls_picked);
+  f.asr = r.picking.asr;
+  f.mrr = r.picking.mrr;
+  f.mrr_reachable = r.picking.mrr_reachable;
+  f.seconds_per_boll = r.picking.seconds_per_boll;
+  const int diff = std::abs(f.machine_picked - f.picked);
+  f.count_error = f.picked > 0 ? static_cast<double>(diff) / f.picked : (diff > 0 ? 1.0 : 0.0);
+  f.finished = r.finished;
+  return f;
+}
+
+std::string figuresJson(const SeedFigures& f, bool with_seed) {
+  std::ostringstream o;
+  o << "{\"asr\": " << f.asr << ", \"mrr\": " << f.mrr << ", \"mrr_reachable\": " << f.mrr_reachable
+    << ", \"seconds_per_boll\": " << f.seconds_per_boll << ", \"count_error\": " << f.count_error;
+  if (with_seed)
+    o << ", \"seed\": " << f.seed << ", \"bolls_present\": " << f.present << ", \"bolls_picked\": " << f.picked
+      << ", \"machine_picked\": " << f.machine_picked << ", \"finished\": " << (f.finished ? "true" : "false");
+  o << "}";
+  return o.str();
+}
+
+void printSeedRow(const char* label, const SeedFigures& f, bool counts) {
+  if (counts)
+    std::printf("  %-6s %7d %7d %8d %9.1f %%  %6.1f %%  %6.1f %%  %9.1f %%  %8.2f\n", label, f.present, f.picked,
+                f.machine_picked, 100.0 * f.count_error, 100.0 * f.asr, 100.0 * f.mrr, 100.0 * f.mrr_reachable,
+                f.seconds_per_boll);
+  else
+    std::printf("  %-6s %7s %7s %8s %9.1f %%  %6.1f %%  %6.1f %%  %9.1f %%  %8.2f\n", label, "", "", "",
+                100.0 * f.count_error, 100.0 * f.asr, 100.0 * f.mrr, 100.0 * f.mrr_reachable, f.seconds_per_boll);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -92,6 +145,7 @@ int main(int argc, char** argv) {
   ev::HarvestRunOptions opt;
   bool print_log = false;
   double lead_in = 1.2;  // [m] the scenario starts the rover 1 m before the row
+  int seeds = 1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const auto next = [&](std::string& out) {
@@ -112,6 +166,7 @@ int main(int argc, char** argv) {
     else if (a == "--log") print_log = true;
     else if (a == "--truth-detections") opt.truth_detections = true;
     else if (a == "--lead-in" && next(v)) lead_in = std::stod(v);
+    else if (a == "--seeds" && next(v)) seeds = std::stoi(v);
     else if (a == "-h" || a == "--help") return usage("");
     else return usage("unknown or incomplete argument " + a);
   }
@@ -145,42 +200,80 @@ int main(int argc, char** argv) {
 
   const ev::ReachEnvelope reach = ev::reachEnvelopeFor(world, harvest.harvest);
 
-  ev::HarvestRunResult r;
-  std::shared_ptr<const cc::Path> path;
-  try {
-    path = std::make_shared<cc::Path>(ev::harvestPathForScenario(world, nav, lead_in));
-    std::printf("evaluate harvest: %s, seed %d; path %.2f m: the scenario's rows with a lead-in; model %s\n",
-                scenario.c_str(), world.seed, path->length(),
-                opt.truth_detections ? "none (truth detections)" : det.perception.detector.model_weights.c_str());
+  if (seeds < 1 || seeds > 1000) return usage("--seeds must be 1..1000");
+  std::printf("evaluate harvest: conditions: %s, seeds %d..%d, lock-step; pose for steering and tracking: the "
+              "simulator's true pose%s; detector: %s (confidence %.2f, NMS %.2f)\n",
+              scenario.c_str(), world.seed, world.seed + seeds - 1,
+              opt.pose_noise > 0.0 ? (" + Gaussian noise " + std::to_string(opt.pose_noise) + " m").c_str() : "",
+              opt.truth_detections ? "none (the renderer's truth boxes)" : det.perception.detector.model_weights.c_str(),
+              det.perception.detector.confidence_threshold, det.perception.detector.nms_threshold);
+  std::vector<SeedFigures> figures;
+  ev::HarvestRunResult first;
+  bool all_finished = true;
+  for (int k = 0; k < seeds; ++k) {
+    cs::WorldParams wk = world;
+    wk.seed = world.seed + k;
+    ev::HarvestRunResult r;
+    std::shared_ptr<const cc::Path> path;
+    try {
+      path = std::make_shared<cc::Path>(ev::harvestPathForScenario(wk, nav, lead_in));
+      std::printf("\n== seed %d: path %.2f m (the scenario's rows with a lead-in)\n", wk.seed, path->length());
+      std::fflush(stdout);
+      r = ev::runHarvest(wk, nav, path, det.perception, harvest.harvest, reach, opt);
+    } catch (const std::exception& e) {
+      std::cerr << "evaluate harvest: " << e.what() << "\n";
+      return 1;
+    }
+    if (print_log) {
+      for (const auto& t : r.log)
+        std::printf("  %8.3f  %-28s --%s--> %-28s %s\n", t.stamp, t.from.c_str(), t.outcome.c_str(), t.to.c_str(),
+                    t.reason.c_str());
+      std::printf("\nevents (but transitions and detections):\n");
+      for (const auto& e : r.events)
+        if (e.type != ct::HarvestEvent::kTransition && e.type != ct::HarvestEvent::kBollDetected)
+          std::printf("  %8.3f  %-10s %s\n", e.stamp, ct::eventTypeName(e.type), e.text.c_str());
+    }
+    std::printf("\n%s", ev::formatPickingTable(r.picking).c_str());
+    std::printf("\nNavigation: absolute path error [m] of the true base_link (steered on the true pose)\n%s",
+                ev::formatTable2(r.navigation).c_str());
+    std::printf("\nharvest: %s (state %s: %s) after %.1f s of sim time; the machine counted %u picked (true: %d), "
+                "%u dropped, %u uncertain, %u failed, %u attempted of %u detected\n",
+                r.finished ? "FINISHED" : "NOT finished", r.final_state.c_str(), r.message.c_str(), r.duration,
+                r.status.bolls_picked, r.picking.picked, r.status.bolls_dropped, r.status.bolls_uncertain,
+                r.status.bolls_failed, r.status.bolls_attempted, r.status.bolls_detected);
+    std::printf("perception: %d frames, %.1f ms per frame (detector + stereo + tracker); %d transitions; "
+                "run took %.1f s of CPU (%.1fx real time)\n",
+                r.frames, r.perception_ms, r.transitions, r.wall_seconds,
+                r.wall_seconds > 0 ? r.duration / r.wall_seconds : 0.0);
     std::fflush(stdout);
-    r = ev::runHarvest(world, nav, path, det.perception, harvest.harvest, reach, opt);
-  } catch (const std::exception& e) {
-    std::cerr << "evaluate harvest: " << e.what() << "\n";
-    return 1;
+    figures.push_back(figuresOf(wk.seed, r));
+    all_finished = all_finished && r.finished;
+    if (k == 0) first = std::move(r);
   }
-  if (print_log) {
-    for (const auto& t : r.log)
-      std::printf("  %8.3f  %-28s --%s--> %-28s %s\n", t.stamp, t.from.c_str(), t.outcome.c_str(), t.to.c_str(),
-                  t.reason.c_str());
-    std::printf("\nevents (but transitions and detections):\n");
-    for (const auto& e : r.events)
-      if (e.type != ct::HarvestEvent::kTransition && e.type != ct::HarvestEvent::kBollDetected)
-        std::printf("  %8.3f  %-10s %s\n", e.stamp, ct::eventTypeName(e.type), e.text.c_str());
+  SeedFigures mean, worst = figures.front();
+  for (const auto& f : figures) {
+    mean.asr += f.asr / seeds;
+    mean.mrr += f.mrr / seeds;
+    mean.mrr_reachable += f.mrr_reachable / seeds;
+    mean.seconds_per_boll += f.seconds_per_boll / seeds;
+    mean.count_error += f.count_error / seeds;
+    worst.asr = std::min(worst.asr, f.asr);
+    worst.mrr = std::min(worst.mrr, f.mrr);
+    worst.mrr_reachable = std::min(worst.mrr_reachable, f.mrr_reachable);
+    worst.seconds_per_boll = std::max(worst.seconds_per_boll, f.seconds_per_boll);
+    worst.count_error = std::max(worst.count_error, f.count_error);
   }
-  std::printf("\n%s", ev::formatPickingTable(r.picking).c_str());
-  std::printf("\nNavigation: absolute path error [m] of the true base_link\n%s",
-              ev::formatTable2(r.navigation).c_str());
-  std::printf("\nharvest: %s (state %s: %s) after %.1f s of sim time; the machine counted %u picked, %u failed, "
-              "%u attempted of %u detected\n",
-              r.finished ? "FINISHED" : "NOT finished", r.final_state.c_str(), r.message.c_str(), r.duration,
-              r.status.bolls_picked,
-              r.status.bolls_failed, r.status.bolls_attempted, r.status.bolls_detected);
-  std::printf("perception: %d frames, %.1f ms per frame (detector + stereo + tracker); %d transitions; "
-              "run took %.1f s of CPU (%.1fx real time)\n",
-              r.frames, r.perception_ms, r.transitions, r.wall_seconds,
-              r.wall_seconds > 0 ? r.duration / r.wall_seconds : 0.0);
+  std::printf("\nPicking over %d seed(s) (lock-step, true pose, ground truth; \"machine\" = the harvest's own "
+              "bolls_picked)\n  %-6s %7s %7s %8s %11s  %8s  %8s  %11s  %8s\n",
+              seeds, "seed", "present", "picked", "machine", "count err", "ASR", "MRR", "MRR reach", "s/boll");
+  for (const auto& f : figures) printSeedRow(std::to_string(f.seed).c_str(), f, true);
+  if (seeds > 1) {
+    printSeedRow("mean", mean, false);
+    printSeedRow("worst", worst, false);
+  }
   if (!json.empty()) {
     std::ofstream o(json);
+    const auto& r = first;
     const auto& t = r.picking;
     o << "{\n  \"scenario\": " << jsonString(scenario) << ",\n  \"seed\": " << world.seed
       << ",\n  \"finished\": " << (r.finished ? "true" : "false") << ",\n  \"message\": " << jsonString(r.message)
@@ -193,12 +286,18 @@ int main(int argc, char** argv) {
       << ",\n  \"navigation_mean\": " << (r.navigation.empty() ? 0.0 : r.navigation.front().stats.mean)
       << ",\n  \"navigation_max\": " << (r.navigation.empty() ? 0.0 : r.navigation.front().stats.max)
       << ",\n  \"frames\": " << r.frames << ",\n  \"perception_ms\": " << r.perception_ms
-      << ",\n  \"machine_picked\": " << r.status.bolls_picked << ",\n  \"wall_seconds\": " << r.wall_seconds
-      << "\n}\n";
+      << ",\n  \"machine_picked\": " << r.status.bolls_picked << ",\n  \"machine_dropped\": " << r.status.bolls_dropped
+      << ",\n  \"machine_uncertain\": " << r.status.bolls_uncertain << ",\n  \"wall_seconds\": " << r.wall_seconds
+      << ",\n  \"pose_source\": \"true" << (opt.pose_noise > 0.0 ? " + noise" : "") << "\""
+      << ",\n  \"detector\": " << jsonString(opt.truth_detections ? "truth" : det.perception.detector.model_weights)
+      << ",\n  \"mean\": " << figuresJson(mean, false) << ",\n  \"worst\": " << figuresJson(worst, false)
+      << ",\n  \"seeds\": [";
+    for (size_t k = 0; k < figures.size(); ++k) o << (k ? ",\n    " : "\n    ") << figuresJson(figures[k], true);
+    o << "\n  ]\n}\n";
     if (!o) {
       std::cerr << "evaluate harvest: cannot write " << json << "\n";
       return 1;
     }
   }
-  return r.finished ? 0 : 1;
+  return all_finished ? 0 : 1;
 }

@@ -215,3 +215,30 @@ TEST(FirmwareManipulator, NewKeepAliveCommandsDoNotCancelHoming) {
   runCore(c, now, 5, sw, false, none);
   EXPECT_TRUE(c.homed());
 }
+
+// The hose beam-break input: one count per boll, debounced against short glitches and bouncing.
+TEST(FirmwareManipulator, HoseBeamCountsDebouncedInterruptions) {
+  ManipulatorCore c;
+  Switches sw;
+  auto hold = [&](bool blocked, int ticks) {
+    sw.hose_beam_blocked = blocked;
+    for (int i = 0; i < ticks; ++i) c.switchTick(sw);
+  };
+  hold(false, 10);
+  EXPECT_EQ(c.hoseCount(), 0);
+  hold(true, 2);  // a 2 ms glitch: not a boll
+  hold(false, 10);
+  EXPECT_EQ(c.hoseCount(), 0);
+  hold(true, 30);  // a boll passing
+  EXPECT_EQ(c.hoseCount(), 1);
+  for (int k = 0; k < 5; ++k) {  // bouncing at the end of the pulse: still one boll
+    hold(false, 1);
+    hold(true, 1);
+  }
+  hold(false, 10);
+  EXPECT_EQ(c.hoseCount(), 1);
+  hold(true, 3);  // the next boll
+  hold(false, 3);
+  EXPECT_EQ(c.hoseCount(), 2);
+  EXPECT_EQ(c.status(0, 0).hose_count, 2);
+}

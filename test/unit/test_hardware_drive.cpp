@@ -330,7 +330,7 @@ TEST(HardwareDrive, VersionMismatchedControllerGetsNoCommands) {
   DriveLink bridge;
   bridge.link().portOpened(0.0);
   protocol::Hello h;
-  h.protocol_version = 2;
+  h.protocol_version = protocol::kProtocolVersion + 1;
   h.device = protocol::Device::kDrive;
   uint8_t buf[protocol::kMaxFrameSize];
   const size_t n = protocol::encode(h, buf, sizeof(buf));

@@ -24,6 +24,7 @@ struct ManipRig {
   ManipulatorEmulator arduino;
   int64_t start[2] = {700, 2000};  ///< true positions at power-up [steps from the home switch]
   uint32_t ms = 0;
+  bool hose_blocked = false;  ///< the hose beam-break input
   bool cable = true;
 
   double now() const { return ms * 0.001; }
@@ -42,6 +43,7 @@ struct ManipRig {
       sw.horizontal_end = truePos(0) >= protocol::kHorizontalTravelSteps + 20;
       sw.vertical_home = truePos(1) <= 0;
       sw.vertical_end = truePos(1) >= protocol::kVerticalTravelSteps + 20;
+      sw.hose_beam_blocked = hose_blocked;
       arduino.setSwitches(sw);
       arduino.runUntil(ms);
       std::vector<uint8_t> up = arduino.takeOutput();
@@ -263,4 +265,42 @@ TEST(HardwareManipulator, RestartedBridgeNeverReusesTheControllersSequence) {
   EXPECT_NE(r.bridge->lastSent().sequence, 1);
   ASSERT_TRUE(r.waitIdle(15.0));
   EXPECT_TRUE(r.bridge->status(r.now()).homed);  // the HOME ran
+}
+
+// The hose count through the wire: every boll the firmware counts reaches the bridge's status.
+TEST(HardwareManipulator, HoseCountReachesTheBridge) {
+  ManipRig r;
+  r.step(200);
+  EXPECT_EQ(r.bridge->status(r.now()).hose_count, 0u);
+  for (int boll = 0; boll < 3; ++boll) {
+    r.hose_blocked = true;
+    r.step(30);
+    r.hose_blocked = false;
+    r.step(40);
+  }
+  r.step(100);  // two status periods
+  EXPECT_EQ(r.bridge->status(r.now()).hose_count, 3u);
+}
+
+// The controller's 16-bit count wraps and restarts at a reboot; the bridge's never goes back.
+TEST(HardwareManipulator, HoseCountUnwrapsAndSurvivesAControllerReboot) {
+  ManipulatorLink bridge;
+  bridge.link().portOpened(0.0);
+  uint8_t buf[protocol::kMaxFrameSize];
+  protocol::Hello hello;
+  hello.device = protocol::Device::kManipulator;
+  bridge.receive(buf, protocol::encode(hello, buf, sizeof(buf)), 0.05);
+  auto status = [&](uint16_t count, uint32_t uptime, double now) {
+    protocol::ManipulatorStatus s;
+    s.hose_count = count;
+    s.uptime_ms = uptime;
+    const size_t n = protocol::encode(s, buf, sizeof(buf));
+    bridge.receive(buf, n, now);
+    bridge.update(now);
+    return bridge.status(now).hose_count;
+  };
+  EXPECT_EQ(status(65534, 1000, 0.1), 65534u);
+  EXPECT_EQ(status(1, 1050, 0.15), 65537u) << "wrapped past 65535";
+  EXPECT_EQ(status(2, 10, 0.2), 65539u) << "rebooted: its 2 bolls since the reboot are added";
+  EXPECT_EQ(status(2, 60, 0.25), 65539u);
 }

@@ -28,7 +28,7 @@ struct SimRig {
   ManipulatorLink manip;
   bool cable = true;
 
-  SimRig() {
+  explicit SimRig(const sim::WorldParams& p = quietWorld()) : world(p), hw(world) {
     drive.link().portOpened(0.0);
     manip.link().portOpened(0.0);
   }
@@ -167,4 +167,65 @@ TEST(HardwareSim, ManipulatorHomesOnTheSimulatedSwitchesAndMoves) {
   EXPECT_NEAR(r.world.truth().vertical_position, 0.45, 0.01);
   EXPECT_TRUE(r.world.manipulator().vacuum());
   EXPECT_EQ(s.faults, 0);
+}
+
+namespace {
+
+/// Put the field's first open boll on the nozzle, with a certain pick.
+void bollOnTheNozzle(sim::World& world) {
+  for (auto& b : world.mutableField().bolls()) {
+    if (b.state != sim::BollState::kOpen) continue;
+    b.position = world.truth().nozzle_in_map;
+    b.diameter = 0.04;
+    b.adhesion = 0.0;
+    return;
+  }
+}
+
+sim::WorldParams certainPicks() {
+  sim::WorldParams p = quietWorld();
+  p.pick.max_success = 1.0;
+  p.pick.alignment_std = 1.0;
+  return p;
+}
+
+}  // namespace
+
+// A boll sucked into the hose interrupts the beam once: the firmware counts it, the bridge
+// reports it; nothing else does.
+TEST(HardwareSim, APickedBollIsCountedByTheHoseSensorThroughTheFirmware) {
+  SimRig r(certainPicks());
+  r.run(0.3);
+  EXPECT_EQ(r.manip.status(r.now()).hose_count, 0u);
+  ManipulatorCommandSi on;
+  on.action = 0;
+  on.vacuum = true;
+  r.run(0.5);  // the vacuum alone sucks in nothing
+  bollOnTheNozzle(r.world);
+  ASSERT_EQ(r.manip.command(on, r.now(), r.now()), CommandResult::kAccepted);
+  r.run(2.5);
+  const auto events = r.world.drainPickEvents();
+  ASSERT_EQ(events.size(), 1u);
+  ASSERT_TRUE(events[0].success);
+  EXPECT_EQ(r.manip.status(r.now()).hose_count, 1u);
+  r.run(1.0);
+  EXPECT_EQ(r.manip.status(r.now()).hose_count, 1u) << "one boll, one count";
+}
+
+// The same through the World's own manipulator controller model (lock-step evaluation).
+TEST(HardwareSim, TheWorldsControllerModelCountsTheHoseToo) {
+  sim::World world(certainPicks());
+  sim::ManipulatorCommandInput on;
+  on.vacuum = true;
+  bollOnTheNozzle(world);
+  uint32_t hose = 0;
+  bool blocked_seen = false;
+  for (int i = 0; i < 3000; ++i) {
+    world.setManipulatorCommand(on);
+    world.step();
+    blocked_seen |= world.manipulatorSwitches().hose_beam_blocked;
+    for (const auto& s : world.drainManipulatorStatus()) hose = s.hose_count;
+  }
+  EXPECT_TRUE(blocked_seen);
+  EXPECT_EQ(hose, 1u);
 }

@@ -274,8 +274,10 @@ TEST(ProtocolMessages, ManipulatorStatusRoundTrip) {
   m.vertical_position_steps = -5;
   m.uptime_ms = 5;
   m.rx_errors = 3;
+  m.hose_count = 65535;
   ManipulatorStatus d;
   ASSERT_EQ(decode(roundTripFrame(m), d), ErrorCode::kNone);
+  EXPECT_EQ(d.hose_count, 65535);
   EXPECT_EQ(d.faults, m.faults);
   EXPECT_EQ(d.flags, 0xFF);
   EXPECT_EQ(d.last_command_sequence, 77);

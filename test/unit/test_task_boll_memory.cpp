@@ -70,7 +70,9 @@ TEST(TaskBollMemory, ANewTrackAtALostBollsPlaceContinuesItsRecord) {
 }
 
 TEST(TaskBollMemory, APickedBollSeenAgainUnderANewTrackIsRetried) {
-  BollMemory m(params());
+  HarvestParams p = params();
+  p.hose_sensor = false;  // camera only: absence alone counts as picked
+  BollMemory m(p);
   m.addProgress(0.0, 0.0);
   m.addFrame({at(5, 0.0, 0.0, 0.3, 0.6)}, 0.1);
   m.countAttempt(5);

@@ -32,7 +32,8 @@ struct FakeBoll {
   double v = 0.6;  ///< nozzle height that reaches it [m]
   bool sticky = false;       ///< never comes off
   double ghost_after = -1.0; ///< > 0: re-detected (same id, same place) this long after its pick
-  bool picked = false;
+  bool picked = false;       ///< off the plant (into the hose, or knocked off)
+  bool knocked = false;      ///< knocked to the ground: never passed the hose
   double picked_at = -1.0;
   double dwell = 0.0;
   uint32_t seen = 0;
@@ -57,6 +58,7 @@ struct FakeWorldParams {
   double capture = 0.0725;      ///< nozzle centre within this of a boll centre engages it (sim: 0.04 m to the surface of a 0.065 m boll) [m]
   double engage_time = 0.5;     ///< engaged this long with suction = picked [s]
   double vacuum_tau = 0.5;      ///< [s]
+  double hose_transit = 0.15;   ///< a picked boll reaches the hose sensor this much later [s]
 };
 
 class FakeWorld {
@@ -86,6 +88,9 @@ class FakeWorld {
   std::vector<NavigationRequest> nav_log;
   std::vector<ManipulatorRequest> manip_log;  ///< every new sequence
   std::vector<std::pair<uint32_t, double>> picks;  ///< (id, time)
+  bool hose_sensor_on = true;  ///< false: the hose sensor counts nothing (unplugged)
+  bool knock_off = false;      ///< picks knock the boll off instead of sucking it in (no hose count)
+  uint32_t hose_extra = 0;     ///< counts added to the hose sensor by the test
 
   /// Apply one tick's outputs (as the node would send them).
   void command(const HarvestOutputs& out) {
@@ -145,6 +150,10 @@ class FakeWorld {
     in.manip.vertical = v;
     in.manip.vacuum = vacuum;
     in.manip.brush = brush;
+    in.manip.hose_count = hose_extra;
+    if (hose_sensor_on)
+      for (const auto& b : bolls)
+        if (b.picked && !b.knocked && b.picked_at + p_.hose_transit <= manip_stamp_) ++in.manip.hose_count;
     in.manip.stamp = manip_stamp_;
     in.nav.valid = true;
     in.nav.state = nav_state_;
@@ -255,6 +264,7 @@ class FakeWorld {
       else b.dwell = 0.0;
       if (!b.sticky && b.dwell >= p_.engage_time) {
         b.picked = true;
+        b.knocked = knock_off;
         b.picked_at = t;
         picks.emplace_back(b.id, t);
       }

@@ -143,7 +143,10 @@ TEST(TaskHarvest, LevelAndInReachIsPickedThroughEveryPickState) {
   homedAt(l.world, 0.6);
   l.world.bolls = {boll(7, 0.0, 0.35, 0.60)};
   l.startHarvest();
-  ASSERT_TRUE(l.runUntil([&] { return pickedAll(l, 1); }, 10.0));
+  // The hose counts the boll during the dwell; the pick ends with the retract and VERIFY.
+  ASSERT_TRUE(l.runUntil([&] {
+    return pickedAll(l, 1) && l.sawTransition("HARVEST/PICK/VERIFY", "pending", "HARVEST/LOOK");
+  }, 10.0));
   EXPECT_TRUE(l.sawTransition("HARVEST/LOOK", "level", "HARVEST/PICK/EXTEND"));
   EXPECT_TRUE(l.sawTransition("HARVEST/PICK/EXTEND", "reached", "HARVEST/PICK/DWELL"));
   EXPECT_TRUE(l.sawTransition("HARVEST/PICK/DWELL", "done", "HARVEST/PICK/RETRACT"));

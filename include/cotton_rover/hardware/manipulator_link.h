@@ -67,6 +67,9 @@ struct ManipulatorStatusSi {
   bool vertical_end_switch = false;
   bool vacuum = false;
   bool brush = false;
+  /// Bolls through the hose's beam-break sensor: the controller's 16-bit count unwrapped, and
+  /// carried across controller reboots while the bridge runs (never goes back).
+  uint32_t hose_count = 0;
   // -- extras
   uint16_t last_command_sequence = 0;    ///< as reported by the controller
   uint16_t command_sequence = 0;         ///< the bridge's current command sequence
@@ -126,6 +129,10 @@ class ManipulatorLink {
   bool any_sent_ = false;
   ManipulatorStatusSi status_;
   bool new_status_ = false;
+  uint32_t hose_total_ = 0;     ///< unwrapped hose count
+  uint16_t hose_raw_ = 0;       ///< controller's count in the last status
+  uint32_t hose_uptime_ms_ = 0; ///< controller's uptime in the last status
+  bool have_hose_ = false;
 };
 
 }  // namespace hardware

@@ -22,7 +22,7 @@ namespace cotton_rover {
 namespace protocol {
 
 constexpr uint8_t kStartByte = 0xA5;      ///< first byte of every frame
-constexpr uint16_t kProtocolVersion = 1;  ///< carried in Hello; bump on any wire change
+constexpr uint16_t kProtocolVersion = 2;  ///< carried in Hello; bump on any wire change
 constexpr size_t kHeaderSize = 3;         ///< start, length, type
 constexpr size_t kCrcSize = 2;
 constexpr size_t kMaxPayload = 40;        ///< largest payload of any type (bytes)

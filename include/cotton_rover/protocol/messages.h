@@ -122,7 +122,7 @@ struct ManipulatorCommand {
   uint8_t flags = 0;
 };
 
-/// Manipulator status (19 bytes), manipulator controller -> host at 20 Hz.
+/// Manipulator status (21 bytes), manipulator controller -> host at 20 Hz.
 struct ManipulatorStatus {
   static constexpr uint8_t kFlagHomed = 0x01;
   static constexpr uint8_t kFlagBusy = 0x02;
@@ -139,6 +139,9 @@ struct ManipulatorStatus {
   int32_t vertical_position_steps = 0;
   uint32_t uptime_ms = 0;
   uint16_t rx_errors = 0;
+  /// Bolls seen passing the hose's beam-break sensor since boot (debounced interruptions of
+  /// the beam; wraps at 65536): the positive evidence of a pick.
+  uint16_t hose_count = 0;
 };
 
 /// Mechanics shared by firmware and bridges: 400 steps/rev drives, 60 mm of belt per motor rev.

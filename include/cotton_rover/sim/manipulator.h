@@ -55,6 +55,8 @@ struct ManipulatorParams {
   double default_speed = 0.5;       ///< [m/s] when the command's max_speed is 0
   double watchdog_timeout = 0.25;   ///< [s] 0 = off
   double vacuum_time_constant = 0.5;  ///< [s] suction build-up
+  double hose_transit_time = 0.15;  ///< [s] a picked boll from the nozzle to the hose's beam-break sensor
+  double hose_pulse_time = 0.03;    ///< [s] beam interrupted while the boll passes it
 
   ManipulatorParams() {
     vertical.travel = 1.90;
@@ -71,6 +73,10 @@ struct ManipulatorParams {
     v.number("watchdog_timeout", watchdog_timeout, 0.0, 10.0, "s",
              "stop and vacuum/brush off without a command for this long; 0 = off (ManipulatorStatus.msg: 0.25)");
     v.number("vacuum_time_constant", vacuum_time_constant, 0.01, 10.0, "s", "suction build-up lag (estimate)");
+    v.number("hose_transit_time", hose_transit_time, 0.0, 5.0, "s",
+             "a picked boll's travel from the nozzle to the hose beam-break sensor (estimate)");
+    v.number("hose_pulse_time", hose_pulse_time, 0.004, 1.0, "s",
+             "beam interrupted while a boll passes the sensor; the firmware needs >= 3 ms (estimate)");
   }
   std::vector<std::string> validate() const { return common::validateParams(*this); }
 };
@@ -86,6 +92,7 @@ struct ManipulatorActuatorInputs {
 /// Switch states as wired to the firmware.
 struct ManipulatorSwitches {
   bool horizontal_home = false, horizontal_end = false, vertical_home = false, vertical_end = false;
+  bool hose_beam_blocked = false;  ///< hose beam-break sensor interrupted (a boll passing)
 };
 
 /// Axis and end-effector physics.
@@ -155,6 +162,7 @@ struct ManipulatorControllerStatus {
   ManipulatorSwitches switches;
   bool vacuum = false;
   bool brush = false;
+  uint32_t hose_count = 0;  ///< beam interruptions counted since power-up (one per boll)
 };
 
 /// The manipulation firmware model.
@@ -194,6 +202,7 @@ class ManipulatorControllerModel {
   bool halted_ = false;  // watchdog / e-stop stop already issued
   int64_t last_cmd_ns_ = 0;
   uint16_t latched_ = 0;
+  bool hose_blocked_ = false;
   ManipulatorControllerStatus status_;
 };
 

@@ -73,6 +73,8 @@ class PickModel {
             Field& field);
   /// Resolved attempts since the last call.
   std::vector<PickEvent> drainEvents();
+  /// Successful picks so far (each sends one boll up the hose).
+  size_t successes() const { return successes_; }
 
  private:
   struct Engagement {
@@ -85,6 +87,7 @@ class PickModel {
   Rng rng_;
   std::vector<Engagement> engaged_;
   std::vector<PickEvent> events_;
+  size_t successes_ = 0;
 };
 
 }  // namespace sim

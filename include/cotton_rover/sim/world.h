@@ -130,7 +130,8 @@ class World {
   DriveSensorReadings driveSensors();
   void useExternalManipulatorController(bool on) { external_manip_ = on; }
   void setManipulatorActuators(const ManipulatorActuatorInputs& in) { manip_in_ = in; }
-  ManipulatorSwitches manipulatorSwitches() const { return manip_->switches(); }
+  /// Switch levels as wired to the manipulator controller, the hose beam-break sensor included.
+  ManipulatorSwitches manipulatorSwitches() const;
 
   // -- outputs, oldest first; each drain empties its queue
   std::vector<ImuSample> drainImu();  ///< both IMUs, frame_id tells which
@@ -166,6 +167,7 @@ class World {
   std::unique_ptr<ManipulatorPhysics> manip_;
   std::unique_ptr<ManipulatorControllerModel> manip_ctrl_;
   std::unique_ptr<PickModel> pick_;
+  std::vector<std::pair<int64_t, int64_t>> hose_pulses_;  ///< beam interrupted over [first, second) [ns]
   std::unique_ptr<ImuModel> imu1_, imu2_;
   std::unique_ptr<GpsModel> gps_;
   std::unique_ptr<StereoRenderer> renderer_;

@@ -7,8 +7,12 @@
 /// creeps; h and v are the nozzle targets (h = -y, v = z, plus pick_offset).
 ///
 /// Pick verification: after a retract, the next `verify_frames` fresh frames stamped after
-/// `after` decide: a detection within verify_radius of the boll (or its own track near it)
-/// means the pick failed; absence in all of them means it was picked.
+/// `after` that show the boll's place (within verify_view_half_length of the camera) decide: a
+/// detection within verify_radius of the boll (or its own track near it) means it is still on
+/// the plant; absence in all of them means it left its place.  Whether it left into the hose is
+/// the hose sensor's evidence (hoseEvidence()): with it the boll was picked, without it dropped.
+/// A pick no frame settles within verify_timeout is picked on hose evidence, else uncertain.
+/// With hose_sensor false the frames alone decide (absent = picked).
 
 #include <cstdint>
 #include <deque>
@@ -28,6 +32,8 @@ struct BollRecord {
     kPicked,     ///< confirmed: never again
     kGivenUp,    ///< failed max_attempts times: never again
     kSkipped,    ///< out of the rover's reach for this run (too far behind, path finished)
+    kDropped,    ///< gone from its place without passing the hose: never again
+    kUncertain,  ///< neither the hose nor the frames settled the pick: never again
   };
   uint32_t id = 0;
   double along = 0.0;       ///< row coordinate [m]
@@ -40,13 +46,19 @@ struct BollRecord {
   Status status = Status::kCandidate;
   bool counted = false;        ///< counted in bolls_detected
   bool reach_reported = false; ///< "out of reach" event sent
+  bool hose_evidence = false;  ///< a boll passed the hose during the current attempt on it
 };
 const char* bollStatusName(BollRecord::Status s);
 
 /// Verification results of one frame.
 struct FrameUpdate {
   std::vector<uint32_t> detected;   ///< reached min_times_seen in this frame
-  std::vector<uint32_t> confirmed;  ///< picks confirmed
+  std::vector<uint32_t> confirmed;  ///< left their place: picked (with hose evidence or camera only)
+  std::vector<uint32_t> dropped;    ///< left their place without hose evidence
+  std::vector<uint32_t> uncertain;  ///< not settled within verify_timeout, no hose evidence
+  /// Settled as gone earlier (picked, dropped or uncertain), seen again at their place: the
+  /// status they had (the boll is a candidate again, or given up).
+  std::vector<std::pair<uint32_t, BollRecord::Status>> reappeared;
   std::vector<uint32_t> retry;      ///< picks failed, boll a candidate again
   std::vector<uint32_t> given_up;   ///< picks failed for the last time
   size_t rejected = 0;              ///< detections dropped (non-finite)
@@ -95,6 +107,10 @@ class BollMemory {
 
   /// Start verifying a pick: frames stamped after `after` decide.
   void startVerification(uint32_t id, double after);
+  /// A new attempt on this boll starts: forget the last attempt's hose evidence.
+  void beginAttempt(uint32_t id);
+  /// A boll passed the hose during the attempt on this boll.
+  void hoseEvidence(uint32_t id);
   bool verificationPending() const { return !pending_.empty(); }
   /// Never consider this boll again in this run.
   void markSkipped(uint32_t id);
@@ -117,11 +133,15 @@ class BollMemory {
     double along, horizontal, vertical;
     double after;
     int absent = 0;
+    bool hose = false;  ///< hose evidence for this attempt
   };
   HarvestParams params_;
   std::vector<BollRecord> records_;
   std::deque<std::pair<double, double>> progress_;  // (stamp, progress)
   std::vector<Pending> pending_;
+  std::vector<std::pair<uint32_t, BollRecord::Status>> reappeared_;  ///< filled during addFrame()
+  /// A record settled as gone is seen again: a candidate again (or given up), noted in reappeared_.
+  void reconsider(BollRecord& r);
   double last_frame_ = -std::numeric_limits<double>::infinity();
 };
 

@@ -71,6 +71,11 @@ struct HarvestParams {
   double verify_radius = 0.04;        ///< a detection this close to the picked boll = still there [m]
   double verify_delay = 0.0;          ///< frames must be stamped this long after the retract [s]
   bool verify_in_background = true;   ///< go on with the next boll while frames confirm the last
+  double verify_view_half_length = 0.3;  ///< a boll's place is in view within this along x of the camera [m]
+  double verify_timeout = 4.0;        ///< a pick the frames have not settled this long after the retract [s]
+  // Pick evidence
+  bool hose_sensor = true;            ///< the hose beam-break sensor is fitted: only it counts a boll picked
+  double hose_grace = 0.6;            ///< hose counts this long after the retract still belong to the pick [s]
   // Timing, timeouts, safety
   double frame_settle = 0.0;          ///< after the rover stops, frames stamped this much later count [s]
   double frame_timeout = 1.5;         ///< LOOK waits at most this for a fresh frame [s]
@@ -161,6 +166,17 @@ struct HarvestParams {
              "verification frames must be stamped this long after the retract");
     v.flag("verify_in_background", verify_in_background,
            "start the next boll at the same stop while frames confirm the last pick");
+    v.number("verify_view_half_length", verify_view_half_length, 0.01, 5.0, "m",
+             "a frame shows a boll's place when it lies within this along x of the camera (a frame that "
+             "cannot show it says nothing)");
+    v.number("verify_timeout", verify_timeout, 0.1, 120.0, "s",
+             "a pick no frame has settled this long after the retract is settled without the camera "
+             "(picked on hose evidence, else uncertain)");
+    v.flag("hose_sensor", hose_sensor,
+           "the hose beam-break sensor is fitted: a boll counts as picked only when it passes it; "
+           "false = camera only (a boll gone from the frames counts as picked: less trustworthy)");
+    v.number("hose_grace", hose_grace, 0.0, 5.0, "s",
+             "hose counts this long after the retract still belong to that pick (transit, status period)");
     v.number("frame_settle", frame_settle, 0.0, 5.0, "s",
              "after the rover stops, frames stamped this much later count as fresh");
     v.number("frame_timeout", frame_timeout, 0.1, 30.0, "s", "LOOK waits at most this for a fresh frame");
@@ -221,6 +237,7 @@ struct ManipulatorInput {
   double horizontal = 0.0;  ///< [m] 0..0.60
   double vertical = 0.0;    ///< [m] 0..1.90
   bool vacuum = false, brush = false;
+  uint32_t hose_count = 0;  ///< bolls through the hose beam-break sensor (cumulative, never goes back)
   double stamp = -std::numeric_limits<double>::infinity();  ///< [s]
 };
 
@@ -306,8 +323,10 @@ struct HarvestStatus {
   std::string fault;           ///< non-empty in FAULT
   uint32_t bolls_detected = 0; ///< distinct tracks seen min_times_seen times
   uint32_t bolls_attempted = 0;  ///< distinct bolls reached by the nozzle
-  uint32_t bolls_picked = 0;   ///< picks confirmed
-  uint32_t bolls_failed = 0;   ///< bolls given up on after max_attempts
+  uint32_t bolls_picked = 0;   ///< bolls in the hose (hose sensor), or gone from the frames (camera only)
+  uint32_t bolls_failed = 0;   ///< bolls given up on after max_attempts, still on the plant
+  uint32_t bolls_dropped = 0;  ///< gone from their place without passing the hose (knocked off)
+  uint32_t bolls_uncertain = 0;  ///< picks neither the hose nor the frames could settle
   double distance_travelled = 0.0;  ///< [m] (navigation progress)
   double elapsed = 0.0;        ///< since start [s]
 };

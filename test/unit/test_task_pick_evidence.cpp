@@ -1,0 +1,218 @@
+// Positive pick evidence: a boll counts as picked only when it passes the hose's beam-break
+// sensor; gone without it is dropped; a pick no frame can settle is uncertain; frames that do
+// not show a boll's place say nothing; camera-only mode for rovers without the sensor.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "cotton_rover/task/boll_memory.h"
+#include "test_task_fakes.h"
+
+using namespace task_fakes;
+using cotton_rover::task::BollMemory;
+using cotton_rover::task::BollRecord;
+using cotton_rover::task::BollTarget;
+using cotton_rover::task::HarvestEvent;
+
+namespace {
+
+BollTarget at(uint32_t id, double along, double progress, double h, double v) {
+  BollTarget b;
+  b.id = id;
+  b.position = Eigen::Vector3d(along - progress, -h, v);
+  b.times_seen = 5;
+  return b;
+}
+
+HarvestParams memoryParams() {
+  HarvestParams p;
+  p.candidate_max_age = 20.0;
+  p.verify_radius = 0.04;
+  p.verify_frames = 2;
+  p.max_attempts = 2;
+  p.verify_view_half_length = 0.3;
+  p.verify_timeout = 2.0;
+  return p;
+}
+
+/// A boll seen at along 0 with the rover at 0, then one attempt on it verified after 0.15 s.
+BollMemory attempted(const HarvestParams& p, bool hose) {
+  BollMemory m(p);
+  m.addProgress(0.0, 0.0);
+  m.addFrame({at(5, 0.0, 0.0, 0.3, 0.6)}, 0.1);
+  m.beginAttempt(5);
+  m.countAttempt(5);
+  if (hose) m.hoseEvidence(5);
+  m.startVerification(5, 0.15);
+  return m;
+}
+
+FakeBoll boll(uint32_t id, double s, double h, double v) {
+  FakeBoll b;
+  b.id = id;
+  b.s = s;
+  b.h = h;
+  b.v = v;
+  return b;
+}
+
+/// A 3 m row, so a run reaches FINISHED.
+Loop shortRow(HarvestParams p = HarvestParams()) {
+  FakeWorldParams wp;
+  wp.path_length = 3.0;
+  return Loop(p, wp);
+}
+
+void homedAt(FakeWorld& w, double v) {
+  w.homed = true;
+  w.h = w.th = 0.0;
+  w.v = w.tv = v;
+}
+
+}  // namespace
+
+TEST(TaskPickEvidence, GoneWithHoseEvidenceIsPicked) {
+  BollMemory m = attempted(memoryParams(), true);
+  m.addFrame({}, 0.2);
+  const auto u = m.addFrame({}, 0.3);
+  ASSERT_EQ(u.confirmed.size(), 1u);
+  EXPECT_TRUE(u.dropped.empty());
+  EXPECT_EQ(m.find(5)->status, BollRecord::Status::kPicked);
+}
+
+TEST(TaskPickEvidence, GoneWithoutHoseEvidenceIsDroppedAndRetriedIfSeenAgain) {
+  BollMemory m = attempted(memoryParams(), false);
+  m.addFrame({}, 0.2);
+  const auto u = m.addFrame({}, 0.3);
+  EXPECT_TRUE(u.confirmed.empty()) << "absence alone is no pick";
+  ASSERT_EQ(u.dropped.size(), 1u);
+  EXPECT_EQ(m.find(5)->status, BollRecord::Status::kDropped);
+  EXPECT_TRUE(m.candidates().empty());
+  // Stereo had only lost it: it shows up at its place under a new track.
+  const auto again = m.addFrame({at(9, 0.01, 0.0, 0.3, 0.6)}, 0.4);
+  ASSERT_EQ(again.reappeared.size(), 1u);
+  EXPECT_EQ(again.reappeared[0].second, BollRecord::Status::kDropped);
+  EXPECT_EQ(m.find(9)->status, BollRecord::Status::kCandidate);
+}
+
+TEST(TaskPickEvidence, StillThereWithHoseEvidenceIsRetried) {
+  // The hose took a neighbour: the target is still on the plant.
+  BollMemory m = attempted(memoryParams(), true);
+  const auto u = m.addFrame({at(5, 0.0, 0.0, 0.3, 0.6)}, 0.2);
+  ASSERT_EQ(u.retry.size(), 1u);
+  EXPECT_TRUE(u.confirmed.empty());
+  EXPECT_EQ(m.find(5)->status, BollRecord::Status::kCandidate);
+}
+
+TEST(TaskPickEvidence, FramesThatDoNotShowThePlaceSayNothing) {
+  for (bool hose : {false, true}) {
+    BollMemory m = attempted(memoryParams(), hose);
+    // The rover has moved on 0.5 m: the boll's place is out of the camera's view.
+    m.addProgress(0.15, 0.5);
+    m.addFrame({}, 0.2);
+    m.addFrame({}, 0.3);
+    m.addFrame({}, 1.0);
+    EXPECT_EQ(m.find(5)->status, BollRecord::Status::kPending) << "hose " << hose;
+    // verify_timeout (2 s) after the retract: the hose alone decides.
+    const auto u = m.addFrame({}, 2.3);
+    if (hose) {
+      EXPECT_EQ(u.confirmed.size(), 1u);
+      EXPECT_EQ(m.find(5)->status, BollRecord::Status::kPicked);
+    } else {
+      EXPECT_EQ(u.uncertain.size(), 1u);
+      EXPECT_EQ(m.find(5)->status, BollRecord::Status::kUncertain);
+    }
+  }
+}
+
+TEST(TaskPickEvidence, ANewAttemptForgetsTheLastAttemptsEvidence) {
+  BollMemory m = attempted(memoryParams(), true);
+  m.addFrame({at(5, 0.0, 0.0, 0.3, 0.6)}, 0.2);  // still there: a candidate again
+  m.beginAttempt(5);
+  m.countAttempt(5);
+  m.startVerification(5, 0.25);
+  m.addFrame({}, 0.3);
+  const auto u = m.addFrame({}, 0.4);
+  EXPECT_EQ(u.dropped.size(), 1u) << "the second attempt had no hose count";
+}
+
+TEST(TaskPickEvidence, CameraOnlyCountsAbsenceAsPicked) {
+  HarvestParams p = memoryParams();
+  p.hose_sensor = false;
+  BollMemory m = attempted(p, false);
+  m.addFrame({}, 0.2);
+  const auto u = m.addFrame({}, 0.3);
+  EXPECT_EQ(u.confirmed.size(), 1u);
+  EXPECT_EQ(m.find(5)->status, BollRecord::Status::kPicked);
+}
+
+// ---- the harvest machine against the fake world
+
+TEST(TaskPickEvidence, HarvestCountsTheHoseNotTheFrames) {
+  Loop l = shortRow();
+  homedAt(l.world, 0.6);
+  l.world.bolls = {boll(1, 0.0, 0.30, 0.55), boll(2, 0.08, 0.35, 0.70), boll(3, 0.6, 0.30, 0.60)};
+  l.startHarvest();
+  ASSERT_TRUE(l.runUntilState("FINISHED", 60.0));
+  EXPECT_EQ(l.world.picks.size(), 3u);
+  EXPECT_EQ(l.last.status.bolls_picked, l.world.picks.size()) << "the machine's count is the truth";
+  EXPECT_EQ(l.last.status.bolls_dropped, 0u);
+  EXPECT_EQ(l.last.status.bolls_uncertain, 0u);
+}
+
+TEST(TaskPickEvidence, KnockedOffBollsAreDroppedNotPicked) {
+  Loop l = shortRow();
+  homedAt(l.world, 0.6);
+  l.world.knock_off = true;
+  l.world.bolls = {boll(4, 0.0, 0.35, 0.60)};
+  l.startHarvest();
+  ASSERT_TRUE(l.runUntilState("FINISHED", 40.0));
+  ASSERT_EQ(l.world.picks.size(), 1u) << "the boll left the plant";
+  EXPECT_EQ(l.last.status.bolls_picked, 0u) << "but it never passed the hose";
+  EXPECT_EQ(l.last.status.bolls_dropped, 1u);
+}
+
+TEST(TaskPickEvidence, AnUnpluggedHoseSensorUndercountsItNeverInventsPicks) {
+  Loop l = shortRow();
+  homedAt(l.world, 0.6);
+  l.world.hose_sensor_on = false;
+  l.world.bolls = {boll(4, 0.0, 0.35, 0.60), boll(6, 0.4, 0.30, 0.50)};
+  l.startHarvest();
+  ASSERT_TRUE(l.runUntilState("FINISHED", 40.0));
+  EXPECT_EQ(l.world.picks.size(), 2u);
+  EXPECT_EQ(l.last.status.bolls_picked, 0u);
+  EXPECT_EQ(l.last.status.bolls_dropped + l.last.status.bolls_uncertain, 2u);
+}
+
+TEST(TaskPickEvidence, AHoseCountOutsideAPickIsStillABollPicked) {
+  Loop l = shortRow();
+  homedAt(l.world, 0.6);
+  l.startHarvest();
+  ASSERT_TRUE(l.runUntilState("HARVEST/FOLLOW", 5.0));
+  l.world.hose_extra = 1;  // e.g. sucked in while the arm moved with the vacuum on
+  l.runUntil([] { return false; }, 0.5);
+  EXPECT_EQ(l.last.status.bolls_picked, 1u);
+}
+
+TEST(TaskPickEvidence, CameraOnlyHarvestStillPicks) {
+  HarvestParams p;
+  p.hose_sensor = false;
+  Loop l = shortRow(p);
+  homedAt(l.world, 0.6);
+  l.world.hose_sensor_on = false;
+  l.world.bolls = {boll(7, 0.0, 0.35, 0.60)};
+  l.startHarvest();
+  ASSERT_TRUE(l.runUntilState("FINISHED", 40.0));
+  EXPECT_EQ(l.last.status.bolls_picked, 1u);
+  EXPECT_EQ(l.last.status.bolls_dropped, 0u);
+}
+
+TEST(TaskPickEvidence, ANewRunStartsItsCountsAtZero) {
+  Loop l = shortRow();
+  homedAt(l.world, 0.6);
+  l.world.hose_extra = 7;  // bolls counted before this run (or before the bridge came up)
+  l.world.bolls = {boll(1, 0.0, 0.30, 0.55)};
+  l.startHarvest();
+  ASSERT_TRUE(l.runUntilState("FINISHED", 40.0));
+  EXPECT_EQ(l.last.status.bolls_picked, 1u);
+}
