@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <utility>
 #include <vector>
 
@@ -114,6 +115,14 @@ int main(int argc, char** argv) {
   if (outcome.empty()) return 1;  // shut down from outside
   const double t = end.toSec();
   std::printf("%s", demo.summary(outcome, t).c_str());
+  if (state) {
+    const int truth = demo.table(t).picked;
+    const int diff = static_cast<int>(state->bolls_picked) - truth;
+    std::printf("harvest: the machine counted %u picked (hose sensor), %u dropped, %u uncertain, %u failed; "
+                "truth %d picked: count error %+d (%.1f %%)\n",
+                state->bolls_picked, state->bolls_dropped, state->bolls_uncertain, state->bolls_failed, truth, diff,
+                truth > 0 ? 100.0 * std::abs(diff) / truth : 0.0);
+  }
   // The demo passes when the whole stack harvested the row to its end without a fault; the
   // issue's targets are reported above, met or not.
   const bool finished = state && state->state.rfind("FINISHED", 0) == 0;

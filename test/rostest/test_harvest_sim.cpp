@@ -8,6 +8,7 @@
 #include <ros/ros.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <mutex>
 #include <set>
@@ -100,11 +101,17 @@ TEST(HarvestSim, PicksBollsAndFinishesThePath) {
     picked += b.state == BollTruth::STATE_PICKED;
     reached += b.state != BollTruth::STATE_OPEN && b.state != BollTruth::STATE_CLOSED;
   }
-  std::printf("harvest on sim.launch: %s after %.1f s, machine: %u picked / %u attempted / %u failed "
+  std::printf("harvest on sim.launch: %s after %.1f s, machine: %u picked / %u dropped / %u uncertain / "
+              "%u attempted / %u failed "
               "of %u detected; truth: %d picked, %d reached; %d moves; rover at x = %.2f m; %zu states seen\n",
-              state.state.c_str(), state.elapsed, state.bolls_picked, state.bolls_attempted, state.bolls_failed,
+              state.state.c_str(), state.elapsed, state.bolls_picked, state.bolls_dropped, state.bolls_uncertain,
+              state.bolls_attempted, state.bolls_failed,
               state.bolls_detected, picked, reached, moves, truth.pose.pose.position.x, states_seen.size());
   EXPECT_GE(picked, 4) << "too few bolls picked on the stretch";
+  // The operator's count is the hose sensor's: within 5 % of the ground truth (issue #15).
+  EXPECT_LE(std::abs(static_cast<int>(state.bolls_picked) - picked), 0.05 * picked)
+      << "the machine counted " << state.bolls_picked << " picked, the truth is " << picked << " (dropped "
+      << state.bolls_dropped << ", uncertain " << state.bolls_uncertain << ")";
   EXPECT_GE(state.bolls_attempted, 4u);
   EXPECT_NEAR(truth.pose.pose.position.x, 0.5, 0.3) << "the rover is not at the end of the path";
   EXPECT_GE(states_seen.size(), 5u) << "the machine went through too few states";
