@@ -194,8 +194,18 @@ FrameUpdate BollMemory::addFrame(const std::vector<BollTarget>& bolls, double st
     }
     if (++p.absent >= params_.verify_frames) {
       const bool picked = evidence || !params_.hose_sensor;
-      if (r) r->status = picked ? BollRecord::Status::kPicked : BollRecord::Status::kDropped;
-      (picked ? out.confirmed : out.dropped).push_back(p.id);
+      if (picked) {
+        if (r) r->status = BollRecord::Status::kPicked;
+        out.confirmed.push_back(p.id);
+      } else if (r && params_.retry_unseen && r->attempts < params_.max_attempts) {
+        // Not in the hose and not seen: stereo mostly loses a boll right under the camera, so
+        // it is most likely still there: try again at its remembered place.
+        r->status = BollRecord::Status::kCandidate;
+        out.retry.push_back(p.id);
+      } else {
+        if (r) r->status = BollRecord::Status::kDropped;
+        out.dropped.push_back(p.id);
+      }
       pending_.erase(pending_.begin() + static_cast<long>(k));
       continue;
     }
@@ -309,6 +319,27 @@ void BollMemory::hoseEvidence(uint32_t id) {
   if (BollRecord* r = find(id)) r->hose_evidence = true;
   for (auto& p : pending_)
     if (p.id == id) p.hose = true;
+}
+
+uint32_t BollMemory::claimNeighbour(uint32_t id, double radius) {
+  const BollRecord* t = find(id);
+  if (!t) return 0;
+  BollRecord* best = nullptr;
+  double best_d = radius;
+  for (auto& r : records_) {
+    if (r.id == id || r.status != BollRecord::Status::kCandidate) continue;
+    const double d = std::sqrt((r.along - t->along) * (r.along - t->along) +
+                               (r.horizontal - t->horizontal) * (r.horizontal - t->horizontal) +
+                               (r.vertical - t->vertical) * (r.vertical - t->vertical));
+    if (d <= best_d) {
+      best = &r;
+      best_d = d;
+    }
+  }
+  if (!best) return 0;
+  best->status = BollRecord::Status::kPicked;
+  best->hose_evidence = true;
+  return best->id;
 }
 
 void BollMemory::markSkipped(uint32_t id) {

@@ -118,7 +118,7 @@ HarvestMachine::HarvestMachine(const HarvestParams& params) {
     if (r.to == "HOMING" && r.from != "FAULT") {  // a new run
       c.memory.forgetBolls();
       c.detected = c.attempted = c.picked = c.failed = c.dropped = c.uncertain = 0;
-      c.hose_target.reset();
+      c.hose_windows.clear();
       c.distance = 0.0;
       c.started_at = c.now;
     }
@@ -220,13 +220,19 @@ HarvestOutputs HarvestMachine::update(const HarvestInputs& inputs) {
   if (inputs.manip.valid) {
     const uint32_t count = inputs.manip.hose_count;
     if (c.hose_seen_valid && count > c.hose_seen && running && c.params.hose_sensor) {
-      const bool attributed = c.hose_target && c.now <= c.hose_until;
       for (uint32_t k = c.hose_seen; k < count; ++k) {
         ++c.picked;
-        if (attributed) {
-          c.memory.hoseEvidence(*c.hose_target);
-          c.event(HarvestEvent::kPickConfirmed, *c.hose_target,
-                  "boll " + std::to_string(*c.hose_target) + " picked: passed the hose sensor");
+        if (HarvestContext::HoseWindow* w = c.hoseWindowNow()) {
+          const uint32_t other = w->counted ? c.memory.claimNeighbour(w->id, c.params.hose_neighbour_radius) : 0;
+          if (other != 0) {
+            c.event(HarvestEvent::kPickConfirmed, other,
+                    "boll " + std::to_string(other) + " picked: went into the hose with boll " + std::to_string(w->id));
+            continue;
+          }
+          w->counted = true;
+          c.memory.hoseEvidence(w->id);
+          c.event(HarvestEvent::kPickConfirmed, w->id,
+                  "boll " + std::to_string(w->id) + " picked: passed the hose sensor");
         } else {
           c.event(HarvestEvent::kPickConfirmed, 0, "a boll passed the hose sensor outside a pick");
         }
@@ -271,7 +277,7 @@ HarvestOutputs HarvestMachine::update(const HarvestInputs& inputs) {
               "boll " + std::to_string(id) + " (" + bollStatusName(was) + ") seen again at its place");
     }
     for (uint32_t id : u.retry)
-      c.event(HarvestEvent::kPickFailed, id, "boll " + std::to_string(id) + " still there: retry");
+      c.event(HarvestEvent::kPickFailed, id, "boll " + std::to_string(id) + " not picked: retry");
     for (uint32_t id : u.given_up) {
       ++c.failed;
       c.event(HarvestEvent::kPickFailed, id, "boll " + std::to_string(id) + " still there: given up");

@@ -58,9 +58,25 @@ struct HarvestContext {
   bool rehome = false;  ///< a fault may have cost the axes their position: HOMING must home
   std::string fault;
 
-  // Hose evidence: the boll whose attempt the hose counts belong to, until hose_until.
-  std::optional<uint32_t> hose_target;
-  double hose_until = -std::numeric_limits<double>::infinity();
+  // Hose evidence: the attempts a hose count may belong to, oldest first.  An attempt is open
+  // from its EXTEND until hose_grace after its retract (a boll reaches the sensor a transit
+  // time after the dwell, when the next attempt may have begun).
+  struct HoseWindow {
+    uint32_t id = 0;
+    double until = std::numeric_limits<double>::infinity();
+    bool counted = false;  ///< a hose count was attributed to it
+  };
+  std::vector<HoseWindow> hose_windows;
+  /// The attempt a hose count now belongs to: the oldest open one without a count, else the
+  /// newest open one; nullptr outside every attempt.
+  HoseWindow* hoseWindowNow() {
+    hose_windows.erase(std::remove_if(hose_windows.begin(), hose_windows.end(),
+                                      [&](const HoseWindow& w) { return now > w.until; }),
+                       hose_windows.end());
+    for (auto& w : hose_windows)
+      if (!w.counted) return &w;
+    return hose_windows.empty() ? nullptr : &hose_windows.back();
+  }
   uint32_t hose_seen = 0;  ///< manipulator hose_count already accounted for
   bool hose_seen_valid = false;
 

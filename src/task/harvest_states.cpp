@@ -391,8 +391,7 @@ class ExtendState : public ArmMoveState {
       c.event(HarvestEvent::kPickStarted, c.target->id,
               "pick started: " + bollText(*c.target, c.target->along - c.progress()));
       c.memory.beginAttempt(c.target->id);
-      c.hose_target = c.target->id;  // hose counts from now on belong to this attempt
-      c.hose_until = std::numeric_limits<double>::infinity();
+      c.hose_windows.push_back({c.target->id, std::numeric_limits<double>::infinity(), false});
     }
     ArmMoveState::onEnter(c, now);
   }
@@ -481,7 +480,8 @@ class VerifyState : public HState {
   void onEnter(HarvestContext& c, double now) override {
     if (!c.target) return;
     c.memory.startVerification(c.target->id, now + c.params.verify_delay);
-    if (c.hose_target == c.target->id) c.hose_until = now + c.params.hose_grace;
+    for (auto& w : c.hose_windows)
+      if (w.id == c.target->id && w.until == std::numeric_limits<double>::infinity()) w.until = now + c.params.hose_grace;
   }
   Opt tick(HarvestContext& c, double) override {
     if (!c.target) return Outcome("failed", "no target");

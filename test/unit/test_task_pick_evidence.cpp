@@ -81,7 +81,9 @@ TEST(TaskPickEvidence, GoneWithHoseEvidenceIsPicked) {
 }
 
 TEST(TaskPickEvidence, GoneWithoutHoseEvidenceIsDroppedAndRetriedIfSeenAgain) {
-  BollMemory m = attempted(memoryParams(), false);
+  HarvestParams p = memoryParams();
+  p.retry_unseen = false;
+  BollMemory m = attempted(p, false);
   m.addFrame({}, 0.2);
   const auto u = m.addFrame({}, 0.3);
   EXPECT_TRUE(u.confirmed.empty()) << "absence alone is no pick";
@@ -93,6 +95,22 @@ TEST(TaskPickEvidence, GoneWithoutHoseEvidenceIsDroppedAndRetriedIfSeenAgain) {
   ASSERT_EQ(again.reappeared.size(), 1u);
   EXPECT_EQ(again.reappeared[0].second, BollRecord::Status::kDropped);
   EXPECT_EQ(m.find(9)->status, BollRecord::Status::kCandidate);
+}
+
+TEST(TaskPickEvidence, UnseenWithoutHoseEvidenceIsTriedAgainThenDropped) {
+  BollMemory m = attempted(memoryParams(), false);
+  m.addFrame({}, 0.2);
+  auto u = m.addFrame({}, 0.3);
+  ASSERT_EQ(u.retry.size(), 1u) << "stereo may only have lost it: one more attempt";
+  EXPECT_TRUE(u.dropped.empty());
+  EXPECT_EQ(m.find(5)->status, BollRecord::Status::kCandidate);
+  m.beginAttempt(5);
+  m.countAttempt(5);  // max_attempts (2) reached
+  m.startVerification(5, 0.35);
+  m.addFrame({}, 0.4);
+  u = m.addFrame({}, 0.5);
+  EXPECT_EQ(u.dropped.size(), 1u);
+  EXPECT_EQ(m.find(5)->status, BollRecord::Status::kDropped);
 }
 
 TEST(TaskPickEvidence, StillThereWithHoseEvidenceIsRetried) {
@@ -215,4 +233,29 @@ TEST(TaskPickEvidence, ANewRunStartsItsCountsAtZero) {
   l.startHarvest();
   ASSERT_TRUE(l.runUntilState("FINISHED", 40.0));
   EXPECT_EQ(l.last.status.bolls_picked, 1u);
+}
+
+TEST(TaskPickEvidence, ANeighbourSuckedInWithTheTargetIsPickedAndNeverChased) {
+  Loop l = shortRow();
+  homedAt(l.world, 0.6);
+  // 5 cm apart: the nozzle on either engages both.
+  l.world.bolls = {boll(1, 0.0, 0.30, 0.60), boll(2, 0.0, 0.30, 0.65)};
+  l.startHarvest();
+  ASSERT_TRUE(l.runUntilState("FINISHED", 40.0));
+  ASSERT_EQ(l.world.picks.size(), 2u);
+  EXPECT_EQ(l.count(HarvestEvent::kPickStarted), 1) << "the neighbour went in with the first: no second attempt";
+  EXPECT_EQ(l.last.status.bolls_picked, 2u);
+  EXPECT_EQ(l.last.status.bolls_dropped, 0u);
+}
+
+TEST(TaskPickEvidence, ASecondCountClaimsTheNearestCandidateOnly) {
+  HarvestParams p = memoryParams();
+  BollMemory m(p);
+  m.addProgress(0.0, 0.0);
+  m.addFrame({at(5, 0.0, 0.0, 0.3, 0.6), at(6, 0.05, 0.0, 0.3, 0.6), at(7, 0.0, 0.0, 0.3, 0.64)}, 0.1);
+  m.addFrame({at(5, 0.0, 0.0, 0.3, 0.6), at(6, 0.05, 0.0, 0.3, 0.6), at(7, 0.0, 0.0, 0.3, 0.64)}, 0.2);
+  EXPECT_EQ(m.claimNeighbour(5, 0.1), 7u) << "the nearest";
+  EXPECT_EQ(m.find(7)->status, BollRecord::Status::kPicked);
+  EXPECT_EQ(m.claimNeighbour(5, 0.1), 6u);
+  EXPECT_EQ(m.claimNeighbour(5, 0.1), 0u) << "none left within the radius";
 }

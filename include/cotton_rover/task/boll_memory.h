@@ -111,6 +111,9 @@ class BollMemory {
   void beginAttempt(uint32_t id);
   /// A boll passed the hose during the attempt on this boll.
   void hoseEvidence(uint32_t id);
+  /// A further boll passed the hose during the attempt on `id`: the nearest candidate within
+  /// `radius` of it went in too and is marked picked.  @return its id, 0 if none is that close.
+  uint32_t claimNeighbour(uint32_t id, double radius);
   bool verificationPending() const { return !pending_.empty(); }
   /// Never consider this boll again in this run.
   void markSkipped(uint32_t id);

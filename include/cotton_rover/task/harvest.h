@@ -76,6 +76,8 @@ struct HarvestParams {
   // Pick evidence
   bool hose_sensor = true;            ///< the hose beam-break sensor is fitted: only it counts a boll picked
   double hose_grace = 0.6;            ///< hose counts this long after the retract still belong to the pick [s]
+  bool retry_unseen = true;           ///< a boll neither in the hose nor seen is tried again (max_attempts)
+  double hose_neighbour_radius = 0.10;  ///< a second count in one attempt: the nearest candidate this close went in [m]
   // Timing, timeouts, safety
   double frame_settle = 0.0;          ///< after the rover stops, frames stamped this much later count [s]
   double frame_timeout = 1.5;         ///< LOOK waits at most this for a fresh frame [s]
@@ -177,6 +179,12 @@ struct HarvestParams {
            "false = camera only (a boll gone from the frames counts as picked: less trustworthy)");
     v.number("hose_grace", hose_grace, 0.0, 5.0, "s",
              "hose counts this long after the retract still belong to that pick (transit, status period)");
+    v.number("hose_neighbour_radius", hose_neighbour_radius, 0.0, 0.5, "m",
+             "a second hose count in one attempt is the nearest candidate within this of the target "
+             "(sucked in with it): it is picked and never chased");
+    v.flag("retry_unseen", retry_unseen,
+           "a boll gone from the frames but not through the hose is tried again at its remembered place "
+           "(stereo often loses a boll under the camera) until max_attempts, then counted dropped");
     v.number("frame_settle", frame_settle, 0.0, 5.0, "s",
              "after the rover stops, frames stamped this much later count as fresh");
     v.number("frame_timeout", frame_timeout, 0.1, 30.0, "s", "LOOK waits at most this for a fresh frame");
