@@ -53,6 +53,7 @@ verify_timeout: 4.0                        # a pick no frame has settled this lo
 hose_sensor: true                          # the hose beam-break sensor is fitted: a boll counts as picked only when it passes it; false = camera only (a boll gone from the frames counts as picked: less trustworthy) default true, one of true | false
 hose_grace: 0.6                            # hose counts this long after the retract still belong to that pick (transit, status period) [s] default 0.6, range [0, 5]
 hose_neighbour_radius: 0.1                 # a second hose count in one attempt is the nearest candidate within this of the target (sucked in with it): it is picked and never chased [m] default 0.1, range [0, 0.5]
+hose_check_attempts: 6                     # this many bolls in a row gone from their place without a hose count: warn that the hose sensor may be unplugged or blocked (0 = never) [bolls] default 6, range [0, 1000]
 retry_unseen: true                         # a boll gone from the frames but not through the hose is tried again at its remembered place (stereo often loses a boll under the camera) until max_attempts, then counted dropped default true, one of true | false
 # --- timing, timeouts and safety
 frame_settle: 0.0                          # after the rover stops, frames stamped this much later count as fresh [s] default 0.0, range [0, 5]

@@ -119,6 +119,8 @@ class HarvestNode {
     for (const auto& e : out.events) {
       if (e.type == ct::HarvestEvent::kFault)
         ROS_ERROR("harvest: %s %s", ct::eventTypeName(e.type), e.text.c_str());
+      else if (e.type == ct::HarvestEvent::kWarning)
+        ROS_WARN("harvest: %s", e.text.c_str());
       else if (e.type != ct::HarvestEvent::kBollDetected)
         ROS_INFO("harvest: %s %u %s", ct::eventTypeName(e.type), e.boll_id, e.text.c_str());
     }

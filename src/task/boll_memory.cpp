@@ -194,6 +194,7 @@ FrameUpdate BollMemory::addFrame(const std::vector<BollTarget>& bolls, double st
     }
     if (++p.absent >= params_.verify_frames) {
       const bool picked = evidence || !params_.hose_sensor;
+      if (!picked) out.unseen.push_back(p.id);
       if (picked) {
         if (r) r->status = BollRecord::Status::kPicked;
         out.confirmed.push_back(p.id);

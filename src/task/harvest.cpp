@@ -63,6 +63,7 @@ const char* eventTypeName(HarvestEvent::Type t) {
     case HarvestEvent::kBollSkipped: return "boll skipped";
     case HarvestEvent::kFault: return "fault";
     case HarvestEvent::kCommand: return "command";
+    case HarvestEvent::kWarning: return "warning";
   }
   return "?";
 }
@@ -220,6 +221,8 @@ HarvestOutputs HarvestMachine::update(const HarvestInputs& inputs) {
   if (inputs.manip.valid) {
     const uint32_t count = inputs.manip.hose_count;
     if (c.hose_seen_valid && count > c.hose_seen && running && c.params.hose_sensor) {
+      c.gone_without_count = 0;
+      c.hose_warned = false;
       for (uint32_t k = c.hose_seen; k < count; ++k) {
         ++c.picked;
         if (HarvestContext::HoseWindow* w = c.hoseWindowNow()) {
@@ -256,6 +259,17 @@ HarvestOutputs HarvestMachine::update(const HarvestInputs& inputs) {
       if (c.params.hose_sensor) continue;  // counted when it passed the hose
       ++c.picked;
       c.event(HarvestEvent::kPickConfirmed, id, "boll " + std::to_string(id) + " gone from the frames: picked");
+    }
+    if (c.params.hose_sensor) {
+      c.gone_without_count += static_cast<int>(u.unseen.size());
+      if (c.params.hose_check_attempts > 0 && c.gone_without_count >= c.params.hose_check_attempts &&
+          !c.hose_warned) {
+        c.hose_warned = true;
+        c.event(HarvestEvent::kWarning, 0,
+                std::to_string(c.gone_without_count) +
+                    " bolls in a row left their place without a hose count: check the hose sensor "
+                    "(unplugged, dirty or blocked hose?)");
+      }
     }
     for (uint32_t id : u.dropped) {
       ++c.dropped;

@@ -78,6 +78,8 @@ struct HarvestContext {
     return hose_windows.empty() ? nullptr : &hose_windows.back();
   }
   uint32_t hose_seen = 0;  ///< manipulator hose_count already accounted for
+  int gone_without_count = 0;  ///< bolls in a row that left their place without a hose count
+  bool hose_warned = false;
   bool hose_seen_valid = false;
 
   // Counters (HarvestStatus).

@@ -176,6 +176,7 @@ TEST(TaskPickEvidence, HarvestCountsTheHoseNotTheFrames) {
   EXPECT_EQ(l.last.status.bolls_picked, l.world.picks.size()) << "the machine's count is the truth";
   EXPECT_EQ(l.last.status.bolls_dropped, 0u);
   EXPECT_EQ(l.last.status.bolls_uncertain, 0u);
+  EXPECT_EQ(l.count(HarvestEvent::kWarning), 0);
 }
 
 TEST(TaskPickEvidence, KnockedOffBollsAreDroppedNotPicked) {
@@ -191,7 +192,9 @@ TEST(TaskPickEvidence, KnockedOffBollsAreDroppedNotPicked) {
 }
 
 TEST(TaskPickEvidence, AnUnpluggedHoseSensorUndercountsItNeverInventsPicks) {
-  Loop l = shortRow();
+  HarvestParams p;
+  p.hose_check_attempts = 3;
+  Loop l = shortRow(p);
   homedAt(l.world, 0.6);
   l.world.hose_sensor_on = false;
   l.world.bolls = {boll(4, 0.0, 0.35, 0.60), boll(6, 0.4, 0.30, 0.50)};
@@ -200,6 +203,7 @@ TEST(TaskPickEvidence, AnUnpluggedHoseSensorUndercountsItNeverInventsPicks) {
   EXPECT_EQ(l.world.picks.size(), 2u);
   EXPECT_EQ(l.last.status.bolls_picked, 0u);
   EXPECT_EQ(l.last.status.bolls_dropped + l.last.status.bolls_uncertain, 2u);
+  EXPECT_EQ(l.count(HarvestEvent::kWarning), 1) << "the operator is told to check the sensor, once";
 }
 
 TEST(TaskPickEvidence, AHoseCountOutsideAPickIsStillABollPicked) {

@@ -78,6 +78,7 @@ struct HarvestParams {
   double hose_grace = 0.6;            ///< hose counts this long after the retract still belong to the pick [s]
   bool retry_unseen = true;           ///< a boll neither in the hose nor seen is tried again (max_attempts)
   double hose_neighbour_radius = 0.10;  ///< a second count in one attempt: the nearest candidate this close went in [m]
+  int hose_check_attempts = 6;        ///< this many bolls in a row gone without a hose count: warn (0 = off)
   // Timing, timeouts, safety
   double frame_settle = 0.0;          ///< after the rover stops, frames stamped this much later count [s]
   double frame_timeout = 1.5;         ///< LOOK waits at most this for a fresh frame [s]
@@ -182,6 +183,9 @@ struct HarvestParams {
     v.number("hose_neighbour_radius", hose_neighbour_radius, 0.0, 0.5, "m",
              "a second hose count in one attempt is the nearest candidate within this of the target "
              "(sucked in with it): it is picked and never chased");
+    v.integer("hose_check_attempts", hose_check_attempts, 0, 1000, "bolls",
+              "this many bolls in a row gone from their place without a hose count: warn that the hose "
+              "sensor may be unplugged or blocked (0 = never)");
     v.flag("retry_unseen", retry_unseen,
            "a boll gone from the frames but not through the hose is tried again at its remembered place "
            "(stereo often loses a boll under the camera) until max_attempts, then counted dropped");
@@ -310,6 +314,7 @@ struct HarvestEvent {
     kBollSkipped,
     kFault,
     kCommand,  ///< an operator command accepted or refused
+    kWarning,  ///< something the operator should check (e.g. a silent hose sensor)
   };
   Type type = kTransition;
   double stamp = 0.0;
