@@ -6,12 +6,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <ctime>
 #include <deque>
 #include <limits>
 #include <memory>
 #include <random>
+#include <set>
 #include <stdexcept>
 
 namespace cotton_rover {
@@ -92,6 +94,47 @@ control::Path harvestPathForScenario(const sim::WorldParams& world, const contro
   return path;
 }
 
+ReachCauses reachCauses(const sim::Field& field, const std::vector<sim::BollState>& start,
+                        const ReachEnvelope& reach, const std::vector<std::set<uint32_t>>& tracks_at,
+                        const std::set<uint32_t>& attempted, const std::set<uint32_t>& skipped, double match_radius) {
+  ReachCauses c;
+  c.match_radius = match_radius;
+  const auto fates = bollFates(field, start, 0, reach);
+  const auto& bolls = field.bolls();
+  for (const BollFate& f : fates) {
+    if (f.start != sim::BollState::kOpen) continue;
+    if (f.end == sim::BollState::kPicked || f.end == sim::BollState::kReached || f.end == sim::BollState::kDropped)
+      continue;
+    ++c.never_reached;
+    size_t i = 0;
+    while (i < bolls.size() && bolls[i].id != f.id) ++i;
+    const std::set<uint32_t> none;
+    const std::set<uint32_t>& ids = i < tracks_at.size() ? tracks_at[i] : none;
+    auto any = [&](const std::set<uint32_t>& s) {
+      for (uint32_t id : ids)
+        if (s.count(id)) return true;
+      return false;
+    };
+    if (!f.reachable) ++c.outside_workspace;
+    else if (ids.empty()) ++c.never_detected;
+    else if (any(attempted)) ++c.attempted_missed;
+    else if (any(skipped)) ++c.skipped_out_of_reach;
+    else ++c.detected_not_attempted;
+  }
+  return c;
+}
+
+std::string formatReachCauses(const ReachCauses& c, int present) {
+  char buf[600];
+  std::snprintf(buf, sizeof buf,
+                "Never reached: %d of %d present bolls: %d outside the workspace, %d never tracked by stereo "
+                "(no track within %.0f mm), %d picked at but never engaged by the nozzle, %d judged out of the "
+                "arm's reach by the task, %d tracked but never picked at\n",
+                c.never_reached, present, c.outside_workspace, c.never_detected, 1e3 * c.match_radius,
+                c.attempted_missed, c.skipped_out_of_reach, c.detected_not_attempted);
+  return buf;
+}
+
 HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control::NavigationConfig& nav,
                             std::shared_ptr<const control::Path> path,
                             const perception::BollPerceptionParams& perception_params,
@@ -139,6 +182,9 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
 
   std::vector<sim::BollState> start_states;
   for (const auto& b : world.field().bolls()) start_states.push_back(b.state);
+  // For the reach causes: the track ids seen at each boll, the ids picked at and skipped.
+  std::vector<std::set<uint32_t>> tracks_at(world.field().bolls().size());
+  std::set<uint32_t> attempted_ids, skipped_ids;
 
   std::mt19937_64 rng(opt.noise_seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
@@ -191,8 +237,13 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
       PendingFrame p;
       p.stamp = stamp;
       p.deliver = stamp + opt.detection_latency;
+      const double match = r.reach_causes.match_radius;
       for (const auto& b : fr.bolls) {
         if (!b.stereo_valid || b.track_id == 0) continue;
+        const auto& bolls = world.field().bolls();
+        for (size_t i = 0; i < bolls.size(); ++i)
+          if (start_states[i] == sim::BollState::kOpen && (bolls[i].position - b.position_odom).norm() <= match)
+            tracks_at[i].insert(b.track_id);
         task::BollTarget target;
         target.id = b.track_id;
         target.position = b.position_target;
@@ -251,6 +302,10 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
     world.setManipulatorCommand(
         toSim(commander.command(out.manip, manip.horizontal_position_steps, manip.vertical_position_steps,
                                 manip.busy)));
+    for (const auto& e : out.events) {
+      if (e.type == task::HarvestEvent::kPickStarted) attempted_ids.insert(e.boll_id);
+      if (e.type == task::HarvestEvent::kBollSkipped) skipped_ids.insert(e.boll_id);
+    }
     if (opt.keep_log) r.events.insert(r.events.end(), out.events.begin(), out.events.end());
 
     // The drive command of this step (after the task's navigation command took effect next step).
@@ -281,6 +336,8 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
       r.message = r.finished ? "finished" : (ended ? out.status.fault : "timeout after " + std::to_string(opt.timeout) + " s");
       r.picking = pickingTable(bollFates(world.field(), start_states, 0, reach), wp.pick,
                                harvest_params.max_attempts, t - t0, max_along);
+      r.reach_causes = reachCauses(world.field(), start_states, reach, tracks_at, attempted_ids, skipped_ids,
+                                   r.reach_causes.match_radius);
       break;
     }
     world.advance(period);

@@ -234,6 +234,7 @@ int main(int argc, char** argv) {
           std::printf("  %8.3f  %-10s %s\n", e.stamp, ct::eventTypeName(e.type), e.text.c_str());
     }
     std::printf("\n%s", ev::formatPickingTable(r.picking).c_str());
+    std::printf("%s", ev::formatReachCauses(r.reach_causes, r.picking.present).c_str());
     std::printf("\nNavigation: absolute path error [m] of the true base_link (steered on the true pose)\n%s",
                 ev::formatTable2(r.navigation).c_str());
     std::printf("\nharvest: %s (state %s: %s) after %.1f s of sim time; the machine counted %u picked (true: %d), "
@@ -290,6 +291,12 @@ int main(int argc, char** argv) {
       << ",\n  \"machine_uncertain\": " << r.status.bolls_uncertain << ",\n  \"wall_seconds\": " << r.wall_seconds
       << ",\n  \"pose_source\": \"true" << (opt.pose_noise > 0.0 ? " + noise" : "") << "\""
       << ",\n  \"detector\": " << jsonString(opt.truth_detections ? "truth" : det.perception.detector.model_weights)
+      << ",\n  \"never_reached\": {\"total\": " << r.reach_causes.never_reached
+      << ", \"outside_workspace\": " << r.reach_causes.outside_workspace
+      << ", \"never_tracked\": " << r.reach_causes.never_detected
+      << ", \"picked_at_not_engaged\": " << r.reach_causes.attempted_missed
+      << ", \"judged_out_of_reach\": " << r.reach_causes.skipped_out_of_reach
+      << ", \"tracked_not_picked_at\": " << r.reach_causes.detected_not_attempted << "}"
       << ",\n  \"mean\": " << figuresJson(mean, false) << ",\n  \"worst\": " << figuresJson(worst, false)
       << ",\n  \"seeds\": [";
     for (size_t k = 0; k < figures.size(); ++k) o << (k ? ",\n    " : "\n    ") << figuresJson(figures[k], true);

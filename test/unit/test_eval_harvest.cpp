@@ -1,5 +1,5 @@
 // The lock-step harvest's ground-truth detections (evaluate_harvest --truth-detections): which
-// renderer labels become detector boxes.
+// renderer labels become detector boxes; the causes of the bolls never reached.
 #include <gtest/gtest.h>
 
 #include "cotton_rover/eval/harvest_run.h"
@@ -36,4 +36,38 @@ TEST(EvalHarvest, TruthDetectionsAreTheVisibleOpenBollsBestFirst) {
   EXPECT_EQ(d[1].class_id, 0);
   EXPECT_TRUE(ev::truthDetections(cs::StereoFrame(), 0.3).empty());
   EXPECT_EQ(ev::truthDetections(f, 0.0).size(), 3u);
+}
+
+// Why bolls were never reached: each unreached present boll in the first class that applies.
+TEST(EvalHarvest, ReachCausesClassifyEveryUnreachedBoll) {
+  cs::WorldParams wp;
+  cs::Field field(wp.field, {}, {}, 7);
+  const ev::ReachEnvelope reach = ev::reachEnvelopeFor(wp, cotton_rover::task::HarvestParams());
+  std::vector<size_t> inside, outside;
+  for (size_t i = 0; i < field.bolls().size(); ++i) {
+    const auto& b = field.bolls()[i];
+    if (field.plants()[static_cast<size_t>(b.plant)].row != 0) continue;
+    (ev::insideEnvelope(field, 0, b.position, reach) ? inside : outside).push_back(i);
+  }
+  ASSERT_GE(inside.size(), 6u);
+  ASSERT_GE(outside.size(), 1u);
+  std::vector<cs::BollState> start(field.bolls().size(), cs::BollState::kClosed);
+  for (size_t k = 0; k < 6; ++k) start[inside[k]] = cs::BollState::kOpen;
+  start[outside[0]] = cs::BollState::kOpen;
+  for (size_t i = 0; i < field.bolls().size(); ++i) field.bolls()[i].state = start[i];
+  std::vector<std::set<uint32_t>> tracks(field.bolls().size());
+  field.bolls()[inside[0]].state = cs::BollState::kPicked;   // reached: not counted
+  field.bolls()[inside[1]].state = cs::BollState::kReached;  // reached: not counted
+  // inside[2]: never tracked
+  tracks[inside[3]] = {31};  // picked at
+  tracks[inside[4]] = {41, 42};  // skipped under its second track
+  tracks[inside[5]] = {51};  // tracked only
+  const auto c = ev::reachCauses(field, start, reach, tracks, {31, 99}, {42}, 0.05);
+  EXPECT_EQ(c.never_reached, 5);
+  EXPECT_EQ(c.outside_workspace, 1);
+  EXPECT_EQ(c.never_detected, 1);
+  EXPECT_EQ(c.attempted_missed, 1);
+  EXPECT_EQ(c.skipped_out_of_reach, 1);
+  EXPECT_EQ(c.detected_not_attempted, 1);
+  EXPECT_NE(ev::formatReachCauses(c, 7).find("5 of 7"), std::string::npos);
 }

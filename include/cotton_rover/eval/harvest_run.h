@@ -11,6 +11,7 @@
 /// (optionally with Gaussian noise; the demo runs the EKF), and detections reach the task a fixed
 /// `detection_latency` after their capture.
 #include <cstdint>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,18 @@ struct HarvestRunOptions {
   double truth_min_visible = 0.3;    ///< [0..1] with truth_detections
 };
 
+/// Why the present bolls that the end-effector never reached were not (ground truth + the
+/// machine's events): each such boll falls in the first class that applies.
+struct ReachCauses {
+  int never_reached = 0;           ///< present, never touched by the end-effector
+  int outside_workspace = 0;       ///< outside the ReachEnvelope
+  int never_detected = 0;          ///< no stereo-valid track came within match_radius of it
+  int attempted_missed = 0;        ///< a pick started on a track of it, the nozzle never engaged it
+  int skipped_out_of_reach = 0;    ///< the machine judged a track of it out of the arm's reach
+  int detected_not_attempted = 0;  ///< tracked, but never picked at (lost, too few sightings, path end)
+  double match_radius = 0.05;      ///< a track this close to a boll (3-D, map) is of that boll [m]
+};
+
 struct HarvestRunResult {
   bool finished = false;         ///< the machine reached FINISHED
   std::string final_state;       ///< its active state at the end
@@ -50,6 +63,7 @@ struct HarvestRunResult {
   double perception_ms = 0.0;    ///< mean CPU time per frame of the perception core [ms]
   double wall_seconds = 0.0;     ///< CPU time of the whole run [s]
   int pick_events = 0;           ///< attempts resolved by the simulator
+  ReachCauses reach_causes;      ///< why the bolls never reached were not
   int transitions = 0;
   std::vector<task::TransitionRecord> log;
   std::vector<task::HarvestEvent> events;
@@ -67,6 +81,16 @@ ReachEnvelope reachEnvelopeFor(const sim::WorldParams& world, const task::Harves
 /// on the row's extension; the harvest needs path progress, and room to creep back, from there).
 control::Path harvestPathForScenario(const sim::WorldParams& world, const control::NavigationConfig& nav,
                                      double lead_in);
+
+/// The causes for the present bolls of row 0 that were never reached: `tracks_at[i]` = track ids
+/// seen within `match_radius` of field.bolls()[i]; `attempted` / `skipped` = ids of the machine's
+/// kPickStarted / kBollSkipped events.
+ReachCauses reachCauses(const sim::Field& field, const std::vector<sim::BollState>& start,
+                        const ReachEnvelope& reach, const std::vector<std::set<uint32_t>>& tracks_at,
+                        const std::set<uint32_t>& attempted, const std::set<uint32_t>& skipped,
+                        double match_radius);
+/// One line for the report.
+std::string formatReachCauses(const ReachCauses& c, int present);
 
 /// Run a harvest of `path` on a world built from `world`.  Throws std::invalid_argument for bad
 /// parameters and std::runtime_error when the model cannot be loaded.
