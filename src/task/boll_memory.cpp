@@ -127,7 +127,9 @@ FrameUpdate BollMemory::addFrame(const std::vector<BollTarget>& bolls, double st
     const double v = b.position.z() + params_.pick_offset[2];
     dets.push_back({b.id, along, h, v});
     BollRecord* r = find(b.id);
-    if (!r) r = adoptTrack(b.id, along, h, v, bolls);  // its own track seen again: a tracker ghost
+    // A new track may be a lost boll re-found; a settled boll's own track seen again is left as
+    // it is (a tracker ghost).
+    if (!r) r = adoptTrack(b.id, along, h, v, bolls);
     if (!r) {
       records_.emplace_back();
       r = &records_.back();
@@ -194,7 +196,6 @@ FrameUpdate BollMemory::addFrame(const std::vector<BollTarget>& bolls, double st
     }
     if (++p.absent >= params_.verify_frames) {
       const bool picked = evidence || !params_.hose_sensor;
-      if (!picked) out.unseen.push_back(p.id);
       if (picked) {
         if (r) r->status = BollRecord::Status::kPicked;
         out.confirmed.push_back(p.id);

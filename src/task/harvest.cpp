@@ -220,7 +220,11 @@ HarvestOutputs HarvestMachine::update(const HarvestInputs& inputs) {
   // Hose sensor: each new count is a boll in the hose, the only evidence of a pick.
   if (inputs.manip.valid) {
     const uint32_t count = inputs.manip.hose_count;
-    if (c.hose_seen_valid && count > c.hose_seen && running && c.params.hose_sensor) {
+    constexpr uint32_t kMaxCountsPerUpdate = 10;  // more bolls in one status period is no reading
+    if (c.hose_seen_valid && count > c.hose_seen && count - c.hose_seen > kMaxCountsPerUpdate) {
+      c.event(HarvestEvent::kWarning, 0, "hose count jumped by " + std::to_string(count - c.hose_seen) +
+                                             " at once: not counted (bridge restarted?)");
+    } else if (c.hose_seen_valid && count > c.hose_seen && running && c.params.hose_sensor) {
       c.gone_without_count = 0;
       c.hose_warned = false;
       for (uint32_t k = c.hose_seen; k < count; ++k) {
@@ -242,8 +246,8 @@ HarvestOutputs HarvestMachine::update(const HarvestInputs& inputs) {
       }
     }
     if (count < c.hose_seen && c.hose_seen_valid)
-      c.event(HarvestEvent::kFault, 0, "hose count went back (" + std::to_string(c.hose_seen) + " -> " +
-                                           std::to_string(count) + "): bridge restarted?");
+      c.event(HarvestEvent::kWarning, 0, "hose count went back (" + std::to_string(c.hose_seen) + " -> " +
+                                             std::to_string(count) + "): bridge restarted?");
     c.hose_seen = count;
     c.hose_seen_valid = true;
   }
@@ -261,7 +265,7 @@ HarvestOutputs HarvestMachine::update(const HarvestInputs& inputs) {
       c.event(HarvestEvent::kPickConfirmed, id, "boll " + std::to_string(id) + " gone from the frames: picked");
     }
     if (c.params.hose_sensor) {
-      c.gone_without_count += static_cast<int>(u.unseen.size());
+      c.gone_without_count += static_cast<int>(u.dropped.size());  // a boll's last attempt only
       if (c.params.hose_check_attempts > 0 && c.gone_without_count >= c.params.hose_check_attempts &&
           !c.hose_warned) {
         c.hose_warned = true;

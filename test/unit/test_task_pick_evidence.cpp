@@ -193,7 +193,7 @@ TEST(TaskPickEvidence, KnockedOffBollsAreDroppedNotPicked) {
 
 TEST(TaskPickEvidence, AnUnpluggedHoseSensorUndercountsItNeverInventsPicks) {
   HarvestParams p;
-  p.hose_check_attempts = 3;
+  p.hose_check_attempts = 2;  // both bolls end dropped
   Loop l = shortRow(p);
   homedAt(l.world, 0.6);
   l.world.hose_sensor_on = false;
@@ -262,4 +262,18 @@ TEST(TaskPickEvidence, ASecondCountClaimsTheNearestCandidateOnly) {
   EXPECT_EQ(m.find(7)->status, BollRecord::Status::kPicked);
   EXPECT_EQ(m.claimNeighbour(5, 0.1), 6u);
   EXPECT_EQ(m.claimNeighbour(5, 0.1), 0u) << "none left within the radius";
+}
+
+TEST(TaskPickEvidence, AnImplausibleHoseJumpIsNotCounted) {
+  Loop l = shortRow();
+  homedAt(l.world, 0.6);
+  l.startHarvest();
+  ASSERT_TRUE(l.runUntilState("HARVEST/FOLLOW", 5.0));
+  l.world.hose_extra = 500;  // e.g. a restarted bridge reporting a controller's count since boot
+  l.runUntil([] { return false; }, 0.2);
+  EXPECT_EQ(l.last.status.bolls_picked, 0u);
+  EXPECT_EQ(l.count(HarvestEvent::kWarning), 1);
+  l.world.hose_extra = 501;  // counting goes on from there
+  l.runUntil([] { return false; }, 0.2);
+  EXPECT_EQ(l.last.status.bolls_picked, 1u);
 }

@@ -56,7 +56,6 @@ struct FrameUpdate {
   std::vector<uint32_t> confirmed;  ///< left their place: picked (with hose evidence or camera only)
   std::vector<uint32_t> dropped;    ///< left their place without hose evidence
   std::vector<uint32_t> uncertain;  ///< not settled within verify_timeout, no hose evidence
-  std::vector<uint32_t> unseen;     ///< left their place without hose evidence (retried or dropped)
   /// Settled as gone earlier (picked, dropped or uncertain), seen again at their place: the
   /// status they had (the boll is a candidate again, or given up).
   std::vector<std::pair<uint32_t, BollRecord::Status>> reappeared;
