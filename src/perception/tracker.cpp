@@ -90,6 +90,13 @@ std::vector<uint32_t> BollTracker::update(double stamp, const std::vector<Observ
       ++t->times_seen;
       t->confidence = std::max(t->confidence, obs[j].confidence);
     } else {
+      // A second observation of a boll already matched (or started) in this frame is no new boll.
+      bool duplicate = false;
+      for (size_t i = 0; i < tracks_.size() && !duplicate; ++i) {
+        const bool this_frame = i >= track_used.size() || track_used[i];
+        duplicate = this_frame && (tracks_[i].position - obs[j].position).norm() <= params_.gate_distance;
+      }
+      if (duplicate) continue;
       Track n;
       n.position = obs[j].position;
       n.covariance = R;

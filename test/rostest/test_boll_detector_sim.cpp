@@ -92,6 +92,8 @@ TEST(BollDetectorSim, BollsInViewComeOutAtTheirTruePositions) {
   std::vector<double> errors;
   std::map<uint32_t, std::set<uint32_t>> truth_of_track;  // track id -> true bolls matched
   std::map<uint32_t, std::set<uint32_t>> tracks_of_truth;  // true boll -> track ids
+  std::map<uint32_t, std::map<uint32_t, int>> detections_of;  // true boll -> track id -> detections
+  std::map<uint32_t, std::pair<double, double>> span_of;       // track id -> first, last stamp [s]
   size_t with_position = 0, unmatched = 0;
   Eigen::Isometry3d base_from_manip = Eigen::Isometry3d::Identity();
 
@@ -177,6 +179,11 @@ TEST(BollDetectorSim, BollsInViewComeOutAtTheirTruePositions) {
       errors.push_back(best);
       truth_of_track[d.id].insert(best_id);
       tracks_of_truth[best_id].insert(d.id);
+      ++detections_of[best_id][d.id];
+      const double t = f.header.stamp.toSec();
+      auto sp = span_of.emplace(d.id, std::make_pair(t, t)).first;
+      sp->second.first = std::min(sp->second.first, t);
+      sp->second.second = std::max(sp->second.second, t);
     }
   }
   ASSERT_GT(errors.size(), 100u) << "too few detections with a position";
@@ -185,6 +192,13 @@ TEST(BollDetectorSim, BollsInViewComeOutAtTheirTruePositions) {
   const double p90 = errors[errors.size() * 9 / 10];
   size_t one_to_one = 0;
   for (const auto& t : tracks_of_truth) one_to_one += t.second.size() == 1;
+  for (const auto& [boll, ids] : detections_of) {
+    if (ids.size() < 2) continue;
+    std::printf("  boll %u: track ids", boll);
+    for (const auto& [id, n] : ids)
+      std::printf(" %u (%d detections, %.1f..%.1f s)", id, n, span_of[id].first, span_of[id].second);
+    std::printf("\n");
+  }
   std::printf("boll_detector on the sim: %zu frames, %zu detections with a position, %zu matched, "
               "median 3-D error %.4f m, p90 %.4f m; %zu true bolls tracked, %zu of them with one id\n",
               frames.size(), with_position, errors.size(), median, p90, tracks_of_truth.size(), one_to_one);

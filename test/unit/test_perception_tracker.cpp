@@ -151,3 +151,22 @@ TEST(Tracker, StaleTracksAreDroppedAndBadObservationsIgnored) {
   ASSERT_EQ(tracker.tracks().size(), 1u);
   EXPECT_TRUE(tracker.tracks()[0].covariance.allFinite());
 }
+
+// Two boxes on one boll in the same frame (a part of it beside the whole): one boll, one track.
+TEST(Tracker, ASecondBoxOnATrackedBollStartsNoTrack) {
+  TrackerParams p;
+  p.min_hits = 1;
+  BollTracker tracker(p);
+  const Eigen::Vector3d a(1.0, 0.0, 0.8);
+  ASSERT_EQ(tracker.update(0.0, {obs(a)}).size(), 1u);
+  const auto ids = tracker.update(0.1, {obs(a), obs(a + Eigen::Vector3d(0.02, 0.01, 0.0))});
+  ASSERT_EQ(ids.size(), 2u);
+  EXPECT_NE(ids[0], 0u);
+  EXPECT_EQ(ids[1], 0u) << "the duplicate gets no id";
+  EXPECT_EQ(tracker.tracks().size(), 1u);
+  // The same for a boll first seen in this frame.
+  const Eigen::Vector3d b(2.0, 0.0, 0.8);
+  const auto ids2 = tracker.update(0.2, {obs(a), obs(b), obs(b + Eigen::Vector3d(0.0, 0.02, 0.0))});
+  EXPECT_EQ(ids2[2], 0u);
+  EXPECT_EQ(tracker.tracks().size(), 2u);
+}

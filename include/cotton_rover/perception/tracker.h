@@ -5,7 +5,9 @@
 /// (track, observation) pair closer than the gate is a candidate; pairs are taken globally
 /// nearest first (greedy), one observation per track.  A matched track fuses the observation by
 /// its covariance (Kalman update with a random-walk process noise that absorbs odometry drift);
-/// an unmatched observation starts a tentative track.  A track is confirmed, and gets an id, at
+/// an unmatched observation starts a tentative track, unless it lies within the gate of a
+/// track matched or started in the same frame: two boxes on one boll (a part of it beside the whole) are
+/// one boll, so the second gets id 0 and starts nothing.  A track is confirmed, and gets an id, at
 /// `min_hits` observations; ids count up from 1 and are never reused.  Tracks not observed for
 /// `max_age` are dropped.  Stamps must not go backwards.
 
