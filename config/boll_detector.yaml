@@ -40,6 +40,7 @@ tracker:
   gate_distance: 0.05  # farthest observation associated with a track (below the closest boll spacing) [m] default 0.05, range [0.001, 1]
   min_hits: 3  # observations before a track is confirmed [frames] default 3, range [1, 100]
   max_age: 6  # a track not observed for this long is dropped (6: stereo loses a boll under the camera for up to ~4 s) [s] default 3, range [0.01, 3600]
+  merge_duplicates: true  # an unmatched observation within gate_distance of a track matched or started in the same frame is a second box on that boll: no id, no new track [bool] default true
   process_noise: 0.01  # smoothing: random walk allowed to a track's position in odom (odometry drift); 0 = average every observation, large = follow the latest [m/sqrt(s)] default 0.01, range [0, 1]
 target_frame: manipulator_link  # frame of the published boll positions (the manipulator's) [text] default manipulator_link
 odom_frame: odom  # continuous frame the tracker associates bolls in (REP-105 odom) [text] default odom

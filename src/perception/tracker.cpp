@@ -92,7 +92,7 @@ std::vector<uint32_t> BollTracker::update(double stamp, const std::vector<Observ
     } else {
       // A second observation of a boll already matched (or started) in this frame is no new boll.
       bool duplicate = false;
-      for (size_t i = 0; i < tracks_.size() && !duplicate; ++i) {
+      for (size_t i = 0; params_.merge_duplicates && i < tracks_.size() && !duplicate; ++i) {
         const bool this_frame = i >= track_used.size() || track_used[i];
         duplicate = this_frame && (tracks_[i].position - obs[j].position).norm() <= params_.gate_distance;
       }

@@ -207,6 +207,11 @@ int main(int argc, char** argv) {
               opt.pose_noise > 0.0 ? (" + Gaussian noise " + std::to_string(opt.pose_noise) + " m").c_str() : "",
               opt.truth_detections ? "none (the renderer's truth boxes)" : det.perception.detector.model_weights.c_str(),
               det.perception.detector.confidence_threshold, det.perception.detector.nms_threshold);
+  if (!sets.empty()) {
+    std::printf("evaluate harvest: overrides:");
+    for (const auto& s : sets) std::printf(" %s", s.c_str());
+    std::printf("\n");
+  }
   std::vector<SeedFigures> figures;
   ev::HarvestRunResult first;
   bool all_finished = true;

@@ -169,4 +169,10 @@ TEST(Tracker, ASecondBoxOnATrackedBollStartsNoTrack) {
   const auto ids2 = tracker.update(0.2, {obs(a), obs(b), obs(b + Eigen::Vector3d(0.0, 0.02, 0.0))});
   EXPECT_EQ(ids2[2], 0u);
   EXPECT_EQ(tracker.tracks().size(), 2u);
+  // merge_duplicates false: every unmatched observation starts a track.
+  p.merge_duplicates = false;
+  BollTracker plain(p);
+  plain.update(0.0, {obs(a)});
+  plain.update(0.1, {obs(a), obs(a + Eigen::Vector3d(0.02, 0.01, 0.0))});
+  EXPECT_EQ(plain.tracks().size(), 2u);
 }

@@ -28,6 +28,7 @@ struct TrackerParams {
   int min_hits = 3;             ///< observations before a track is confirmed (gets an id)
   double max_age = 3.0;         ///< [s] a track not observed for this long is dropped
   double process_noise = 0.01;  ///< [m/sqrt(s)] random walk of a track's position (smoothing)
+  bool merge_duplicates = true; ///< a second observation within the gate of a boll matched this frame is no new boll
 
   template <class V>
   void visit(V& v) {
@@ -38,6 +39,9 @@ struct TrackerParams {
     v.number("process_noise", process_noise, 0.0, 1.0, "m/sqrt(s)",
              "smoothing: random walk allowed to a track's position in odom (odometry drift); 0 = "
              "average every observation, large = follow the latest");
+    v.flag("merge_duplicates", merge_duplicates,
+           "an unmatched observation within gate_distance of a track matched or started in the same frame "
+           "is a second box on that boll: no id, no new track");
   }
   std::vector<std::string> validate() const { return common::validateParams(*this); }
 };
