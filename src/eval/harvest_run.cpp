@@ -11,6 +11,7 @@
 #include <ctime>
 #include <deque>
 #include <limits>
+#include <map>
 #include <memory>
 #include <random>
 #include <set>
@@ -95,21 +96,18 @@ control::Path harvestPathForScenario(const sim::WorldParams& world, const contro
 }
 
 ReachCauses reachCauses(const sim::Field& field, const std::vector<sim::BollState>& start,
-                        const ReachEnvelope& reach, const std::vector<std::set<uint32_t>>& tracks_at,
+                        const ReachEnvelope& reach, const std::map<uint32_t, std::set<uint32_t>>& tracks_at,
                         const std::set<uint32_t>& attempted, const std::set<uint32_t>& skipped, double match_radius) {
   ReachCauses c;
   c.match_radius = match_radius;
-  const auto fates = bollFates(field, start, 0, reach);
-  const auto& bolls = field.bolls();
-  for (const BollFate& f : fates) {
+  const std::set<uint32_t> none;
+  for (const BollFate& f : bollFates(field, start, 0, reach)) {
     if (f.start != sim::BollState::kOpen) continue;
     if (f.end == sim::BollState::kPicked || f.end == sim::BollState::kReached || f.end == sim::BollState::kDropped)
       continue;
     ++c.never_reached;
-    size_t i = 0;
-    while (i < bolls.size() && bolls[i].id != f.id) ++i;
-    const std::set<uint32_t> none;
-    const std::set<uint32_t>& ids = i < tracks_at.size() ? tracks_at[i] : none;
+    const auto it = tracks_at.find(f.id);
+    const std::set<uint32_t>& ids = it != tracks_at.end() ? it->second : none;
     auto any = [&](const std::set<uint32_t>& s) {
       for (uint32_t id : ids)
         if (s.count(id)) return true;
@@ -183,7 +181,7 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
   std::vector<sim::BollState> start_states;
   for (const auto& b : world.field().bolls()) start_states.push_back(b.state);
   // For the reach causes: the track ids seen at each boll, the ids picked at and skipped.
-  std::vector<std::set<uint32_t>> tracks_at(world.field().bolls().size());
+  std::map<uint32_t, std::set<uint32_t>> tracks_at;  // boll id -> track ids
   std::set<uint32_t> attempted_ids, skipped_ids;
 
   std::mt19937_64 rng(opt.noise_seed);
@@ -243,7 +241,7 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
         const auto& bolls = world.field().bolls();
         for (size_t i = 0; i < bolls.size(); ++i)
           if (start_states[i] == sim::BollState::kOpen && (bolls[i].position - b.position_odom).norm() <= match)
-            tracks_at[i].insert(b.track_id);
+            tracks_at[bolls[i].id].insert(b.track_id);
         task::BollTarget target;
         target.id = b.track_id;
         target.position = b.position_target;

@@ -11,6 +11,11 @@ namespace {
 constexpr size_t kMaxProgressSamples = 400;  // 20 s at 20 Hz
 constexpr size_t kMaxRecords = 2000;
 constexpr double kForgetAfter = 30.0;        // [s] unseen candidates are dropped
+
+/// Distance of two places in row coordinates (along, h, v) [m].
+double rowDistance(double a1, double h1, double v1, double a2, double h2, double v2) {
+  return std::sqrt((a1 - a2) * (a1 - a2) + (h1 - h2) * (h1 - h2) + (v1 - v2) * (v1 - v2));
+}
 }  // namespace
 
 const char* bollStatusName(BollRecord::Status s) {
@@ -158,9 +163,7 @@ FrameUpdate BollMemory::addFrame(const std::vector<BollTarget>& bolls, double st
     }
     bool present = false;
     for (const auto& d : dets) {
-      const double dist = std::sqrt((d.along - p.along) * (d.along - p.along) +
-                                    (d.h - p.horizontal) * (d.h - p.horizontal) +
-                                    (d.v - p.vertical) * (d.v - p.vertical));
+      const double dist = rowDistance(d.along, d.h, d.v, p.along, p.horizontal, p.vertical);
       if (dist <= params_.verify_radius || (d.id == p.id && dist <= 2.0 * params_.verify_radius)) {
         present = true;
         break;
@@ -242,8 +245,7 @@ BollRecord* BollMemory::adoptTrack(uint32_t id, double along, double h, double v
   double best_d = radius;
   for (auto& r : records_) {
     if (!std::isfinite(r.along)) continue;
-    const double d = std::sqrt((r.along - along) * (r.along - along) + (r.horizontal - h) * (r.horizontal - h) +
-                               (r.vertical - v) * (r.vertical - v));
+    const double d = rowDistance(r.along, r.horizontal, r.vertical, along, h, v);
     if (d > best_d) continue;
     bool in_frame = false;
     for (const auto& b : frame)
@@ -330,9 +332,7 @@ uint32_t BollMemory::claimNeighbour(uint32_t id, double radius) {
   double best_d = radius;
   for (auto& r : records_) {
     if (r.id == id || r.status != BollRecord::Status::kCandidate) continue;
-    const double d = std::sqrt((r.along - t->along) * (r.along - t->along) +
-                               (r.horizontal - t->horizontal) * (r.horizontal - t->horizontal) +
-                               (r.vertical - t->vertical) * (r.vertical - t->vertical));
+    const double d = rowDistance(r.along, r.horizontal, r.vertical, t->along, t->horizontal, t->vertical);
     if (d <= best_d) {
       best = &r;
       best_d = d;

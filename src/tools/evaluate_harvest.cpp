@@ -123,14 +123,12 @@ std::string figuresJson(const SeedFigures& f, bool with_seed) {
   return o.str();
 }
 
+/// One row of the seeds table; `counts` false leaves the count columns blank (mean, worst).
 void printSeedRow(const char* label, const SeedFigures& f, bool counts) {
-  if (counts)
-    std::printf("  %-6s %7d %7d %8d %9.1f %%  %6.1f %%  %6.1f %%  %9.1f %%  %8.2f\n", label, f.present, f.picked,
-                f.machine_picked, 100.0 * f.count_error, 100.0 * f.asr, 100.0 * f.mrr, 100.0 * f.mrr_reachable,
-                f.seconds_per_boll);
-  else
-    std::printf("  %-6s %7s %7s %8s %9.1f %%  %6.1f %%  %6.1f %%  %9.1f %%  %8.2f\n", label, "", "", "",
-                100.0 * f.count_error, 100.0 * f.asr, 100.0 * f.mrr, 100.0 * f.mrr_reachable, f.seconds_per_boll);
+  auto count = [&](int n) { return counts ? std::to_string(n) : std::string(); };
+  std::printf("  %-6s %7s %7s %8s %9.1f %%  %6.1f %%  %6.1f %%  %9.1f %%  %8.2f\n", label, count(f.present).c_str(),
+              count(f.picked).c_str(), count(f.machine_picked).c_str(), 100.0 * f.count_error, 100.0 * f.asr,
+              100.0 * f.mrr, 100.0 * f.mrr_reachable, f.seconds_per_boll);
 }
 
 }  // namespace

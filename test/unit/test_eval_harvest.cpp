@@ -55,13 +55,13 @@ TEST(EvalHarvest, ReachCausesClassifyEveryUnreachedBoll) {
   for (size_t k = 0; k < 6; ++k) start[inside[k]] = cs::BollState::kOpen;
   start[outside[0]] = cs::BollState::kOpen;
   for (size_t i = 0; i < field.bolls().size(); ++i) field.bolls()[i].state = start[i];
-  std::vector<std::set<uint32_t>> tracks(field.bolls().size());
+  std::map<uint32_t, std::set<uint32_t>> tracks;  // boll id -> track ids
   field.bolls()[inside[0]].state = cs::BollState::kPicked;   // reached: not counted
   field.bolls()[inside[1]].state = cs::BollState::kReached;  // reached: not counted
   // inside[2]: never tracked
-  tracks[inside[3]] = {31};  // picked at
-  tracks[inside[4]] = {41, 42};  // skipped under its second track
-  tracks[inside[5]] = {51};  // tracked only
+  tracks[field.bolls()[inside[3]].id] = {31};  // picked at
+  tracks[field.bolls()[inside[4]].id] = {41, 42};  // skipped under its second track
+  tracks[field.bolls()[inside[5]].id] = {51};  // tracked only
   const auto c = ev::reachCauses(field, start, reach, tracks, {31, 99}, {42}, 0.05);
   EXPECT_EQ(c.never_reached, 5);
   EXPECT_EQ(c.outside_workspace, 1);

@@ -5,36 +5,16 @@
 #include <vector>
 
 #include "cotton_rover/task/boll_memory.h"
+#include "test_task_fakes.h"
 
 using cotton_rover::task::BollMemory;
 using cotton_rover::task::BollRecord;
-using cotton_rover::task::BollTarget;
 using cotton_rover::task::HarvestParams;
-
-namespace {
-
-/// A boll at row position `along` seen from a rover whose progress is `progress`.
-BollTarget at(uint32_t id, double along, double progress, double h, double v) {
-  BollTarget b;
-  b.id = id;
-  b.position = Eigen::Vector3d(along - progress, -h, v);
-  b.times_seen = 5;
-  return b;
-}
-
-HarvestParams params() {
-  HarvestParams p;
-  p.candidate_max_age = 20.0;
-  p.verify_radius = 0.04;
-  p.verify_frames = 2;
-  p.max_attempts = 2;
-  return p;
-}
-
-}  // namespace
+using task_fakes::at;
+using task_fakes::memoryParams;
 
 TEST(TaskBollMemory, ABollUnseenForAWhileStaysACandidateAtItsRowPosition) {
-  BollMemory m(params());
+  BollMemory m(memoryParams());
   m.addProgress(0.0, 1.0);
   m.addFrame({at(7, 1.30, 1.0, 0.3, 0.6)}, 0.1);
   m.addFrame({at(7, 1.30, 1.0, 0.3, 0.6)}, 0.2);
@@ -51,7 +31,7 @@ TEST(TaskBollMemory, ABollUnseenForAWhileStaysACandidateAtItsRowPosition) {
 }
 
 TEST(TaskBollMemory, ANewTrackAtALostBollsPlaceContinuesItsRecord) {
-  BollMemory m(params());
+  BollMemory m(memoryParams());
   m.addProgress(0.0, 0.0);
   m.addFrame({at(3, 0.50, 0.0, 0.2, 0.7), at(4, 0.60, 0.0, 0.2, 0.7)}, 0.1);
   m.countAttempt(3);
@@ -70,7 +50,7 @@ TEST(TaskBollMemory, ANewTrackAtALostBollsPlaceContinuesItsRecord) {
 }
 
 TEST(TaskBollMemory, APickedBollSeenAgainUnderANewTrackIsRetried) {
-  HarvestParams p = params();
+  HarvestParams p = memoryParams();
   p.hose_sensor = false;  // camera only: absence alone counts as picked
   BollMemory m(p);
   m.addProgress(0.0, 0.0);

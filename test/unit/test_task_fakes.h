@@ -352,4 +352,42 @@ struct Loop {
   }
 };
 
+/// BollMemory settings of the memory tests: long candidate age, 4 cm verify radius, 2 frames,
+/// 2 attempts.
+inline HarvestParams memoryParams() {
+  HarvestParams p;
+  p.candidate_max_age = 20.0;
+  p.verify_radius = 0.04;
+  p.verify_frames = 2;
+  p.max_attempts = 2;
+  return p;
+}
+
+/// A boll under the nozzle at row position s, reached with the nozzle at (h, v).
+inline FakeBoll boll(uint32_t id, double s, double h, double v) {
+  FakeBoll b;
+  b.id = id;
+  b.s = s;
+  b.h = h;
+  b.v = v;
+  return b;
+}
+
+/// A homed arm at (0, v) so HOMING is skipped and the arm starts at a known height.
+inline void homedAt(FakeWorld& w, double v) {
+  w.homed = true;
+  w.h = w.th = 0.0;
+  w.v = w.tv = v;
+}
+
+/// A tracked boll at row position `along` seen from a rover whose progress is `progress`
+/// (BollMemory's input; h and v are the nozzle targets).
+inline BollTarget at(uint32_t id, double along, double progress, double h, double v) {
+  BollTarget b;
+  b.id = id;
+  b.position = Eigen::Vector3d(along - progress, -h, v);
+  b.times_seen = 5;
+  return b;
+}
+
 }  // namespace task_fakes

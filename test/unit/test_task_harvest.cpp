@@ -14,22 +14,6 @@ using cotton_rover::task::HarvestEvent;
 
 namespace {
 
-FakeBoll boll(uint32_t id, double s, double h, double v) {
-  FakeBoll b;
-  b.id = id;
-  b.s = s;
-  b.h = h;
-  b.v = v;
-  return b;
-}
-
-/// A homed arm at (0, v) so HOMING is skipped and the arm starts at a known height.
-void homedAt(FakeWorld& w, double v) {
-  w.homed = true;
-  w.h = w.th = 0.0;
-  w.v = w.tv = v;
-}
-
 bool pickedAll(const Loop& l, uint32_t n) { return l.world.allPicked() && l.last.status.bolls_picked >= n; }
 
 int navCount(const FakeWorld& w, NavigationRequest::Command c) {

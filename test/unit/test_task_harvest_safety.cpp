@@ -13,21 +13,6 @@ using cotton_rover::task::HarvestEvent;
 
 namespace {
 
-FakeBoll boll(uint32_t id, double s, double h, double v) {
-  FakeBoll b;
-  b.id = id;
-  b.s = s;
-  b.h = h;
-  b.v = v;
-  return b;
-}
-
-void homedAt(FakeWorld& w, double v) {
-  w.homed = true;
-  w.h = w.th = 0.0;
-  w.v = w.tv = v;
-}
-
 /// Safe outputs: the arm told to stop, suction and brush off.
 void expectSafeArm(const Loop& l) {
   EXPECT_EQ(l.last.manip.action, ManipulatorRequest::kStop);

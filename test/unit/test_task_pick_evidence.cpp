@@ -11,25 +11,12 @@
 using namespace task_fakes;
 using cotton_rover::task::BollMemory;
 using cotton_rover::task::BollRecord;
-using cotton_rover::task::BollTarget;
 using cotton_rover::task::HarvestEvent;
 
 namespace {
 
-BollTarget at(uint32_t id, double along, double progress, double h, double v) {
-  BollTarget b;
-  b.id = id;
-  b.position = Eigen::Vector3d(along - progress, -h, v);
-  b.times_seen = 5;
-  return b;
-}
-
-HarvestParams memoryParams() {
-  HarvestParams p;
-  p.candidate_max_age = 20.0;
-  p.verify_radius = 0.04;
-  p.verify_frames = 2;
-  p.max_attempts = 2;
+HarvestParams evidenceParams() {
+  HarvestParams p = memoryParams();
   p.verify_view_half_length = 0.3;
   p.verify_timeout = 2.0;
   return p;
@@ -47,15 +34,6 @@ BollMemory attempted(const HarvestParams& p, bool hose) {
   return m;
 }
 
-FakeBoll boll(uint32_t id, double s, double h, double v) {
-  FakeBoll b;
-  b.id = id;
-  b.s = s;
-  b.h = h;
-  b.v = v;
-  return b;
-}
-
 /// A 3 m row, so a run reaches FINISHED.
 Loop shortRow(HarvestParams p = HarvestParams()) {
   FakeWorldParams wp;
@@ -63,16 +41,10 @@ Loop shortRow(HarvestParams p = HarvestParams()) {
   return Loop(p, wp);
 }
 
-void homedAt(FakeWorld& w, double v) {
-  w.homed = true;
-  w.h = w.th = 0.0;
-  w.v = w.tv = v;
-}
-
 }  // namespace
 
 TEST(TaskPickEvidence, GoneWithHoseEvidenceIsPicked) {
-  BollMemory m = attempted(memoryParams(), true);
+  BollMemory m = attempted(evidenceParams(), true);
   m.addFrame({}, 0.2);
   const auto u = m.addFrame({}, 0.3);
   ASSERT_EQ(u.confirmed.size(), 1u);
@@ -81,7 +53,7 @@ TEST(TaskPickEvidence, GoneWithHoseEvidenceIsPicked) {
 }
 
 TEST(TaskPickEvidence, GoneWithoutHoseEvidenceIsDroppedAndRetriedIfSeenAgain) {
-  HarvestParams p = memoryParams();
+  HarvestParams p = evidenceParams();
   p.retry_unseen = false;
   BollMemory m = attempted(p, false);
   m.addFrame({}, 0.2);
@@ -98,7 +70,7 @@ TEST(TaskPickEvidence, GoneWithoutHoseEvidenceIsDroppedAndRetriedIfSeenAgain) {
 }
 
 TEST(TaskPickEvidence, UnseenWithoutHoseEvidenceIsTriedAgainThenDropped) {
-  BollMemory m = attempted(memoryParams(), false);
+  BollMemory m = attempted(evidenceParams(), false);
   m.addFrame({}, 0.2);
   auto u = m.addFrame({}, 0.3);
   ASSERT_EQ(u.retry.size(), 1u) << "stereo may only have lost it: one more attempt";
@@ -115,7 +87,7 @@ TEST(TaskPickEvidence, UnseenWithoutHoseEvidenceIsTriedAgainThenDropped) {
 
 TEST(TaskPickEvidence, StillThereWithHoseEvidenceIsRetried) {
   // The hose took a neighbour: the target is still on the plant.
-  BollMemory m = attempted(memoryParams(), true);
+  BollMemory m = attempted(evidenceParams(), true);
   const auto u = m.addFrame({at(5, 0.0, 0.0, 0.3, 0.6)}, 0.2);
   ASSERT_EQ(u.retry.size(), 1u);
   EXPECT_TRUE(u.confirmed.empty());
@@ -124,7 +96,7 @@ TEST(TaskPickEvidence, StillThereWithHoseEvidenceIsRetried) {
 
 TEST(TaskPickEvidence, FramesThatDoNotShowThePlaceSayNothing) {
   for (bool hose : {false, true}) {
-    BollMemory m = attempted(memoryParams(), hose);
+    BollMemory m = attempted(evidenceParams(), hose);
     // The rover has moved on 0.5 m: the boll's place is out of the camera's view.
     m.addProgress(0.15, 0.5);
     m.addFrame({}, 0.2);
@@ -144,7 +116,7 @@ TEST(TaskPickEvidence, FramesThatDoNotShowThePlaceSayNothing) {
 }
 
 TEST(TaskPickEvidence, ANewAttemptForgetsTheLastAttemptsEvidence) {
-  BollMemory m = attempted(memoryParams(), true);
+  BollMemory m = attempted(evidenceParams(), true);
   m.addFrame({at(5, 0.0, 0.0, 0.3, 0.6)}, 0.2);  // still there: a candidate again
   m.beginAttempt(5);
   m.countAttempt(5);
@@ -155,7 +127,7 @@ TEST(TaskPickEvidence, ANewAttemptForgetsTheLastAttemptsEvidence) {
 }
 
 TEST(TaskPickEvidence, CameraOnlyCountsAbsenceAsPicked) {
-  HarvestParams p = memoryParams();
+  HarvestParams p = evidenceParams();
   p.hose_sensor = false;
   BollMemory m = attempted(p, false);
   m.addFrame({}, 0.2);
@@ -253,7 +225,7 @@ TEST(TaskPickEvidence, ANeighbourSuckedInWithTheTargetIsPickedAndNeverChased) {
 }
 
 TEST(TaskPickEvidence, ASecondCountClaimsTheNearestCandidateOnly) {
-  HarvestParams p = memoryParams();
+  HarvestParams p = evidenceParams();
   BollMemory m(p);
   m.addProgress(0.0, 0.0);
   m.addFrame({at(5, 0.0, 0.0, 0.3, 0.6), at(6, 0.05, 0.0, 0.3, 0.6), at(7, 0.0, 0.0, 0.3, 0.64)}, 0.1);

@@ -11,6 +11,7 @@
 /// (optionally with Gaussian noise; the demo runs the EKF), and detections reach the task a fixed
 /// `detection_latency` after their capture.
 #include <cstdint>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -82,11 +83,11 @@ ReachEnvelope reachEnvelopeFor(const sim::WorldParams& world, const task::Harves
 control::Path harvestPathForScenario(const sim::WorldParams& world, const control::NavigationConfig& nav,
                                      double lead_in);
 
-/// The causes for the present bolls of row 0 that were never reached: `tracks_at[i]` = track ids
-/// seen within `match_radius` of field.bolls()[i]; `attempted` / `skipped` = ids of the machine's
+/// The causes for the present bolls of row 0 that were never reached: `tracks_at[id]` = track ids
+/// seen within `match_radius` of the boll with that id; `attempted` / `skipped` = ids of the machine's
 /// kPickStarted / kBollSkipped events.
 ReachCauses reachCauses(const sim::Field& field, const std::vector<sim::BollState>& start,
-                        const ReachEnvelope& reach, const std::vector<std::set<uint32_t>>& tracks_at,
+                        const ReachEnvelope& reach, const std::map<uint32_t, std::set<uint32_t>>& tracks_at,
                         const std::set<uint32_t>& attempted, const std::set<uint32_t>& skipped,
                         double match_radius);
 /// One line for the report.
