@@ -41,6 +41,7 @@ add_message_files(FILES
   BollTruthArray.msg
   DriveCommand.msg
   DriveStatus.msg
+  HarvestEvent.msg
   HarvestState.msg
   LinkStatus.msg
   ManipulatorCommand.msg

@@ -37,6 +37,7 @@ class HarvestNode {
     manip_cmd_pub_ = nh.advertise<cotton_rover::ManipulatorCommand>("manipulator/command", 10);
     nav_cmd_pub_ = nh.advertise<cotton_rover::NavigationCommand>("navigation/command", 10, true);
     state_pub_ = nh.advertise<cotton_rover::HarvestState>("harvest/state", 10);
+    event_pub_ = nh.advertise<cotton_rover::HarvestEvent>("harvest/events", 100);
     structure_pub_ = nh.advertise<cotton_rover::StateMachineStructure>("harvest/structure", 1, true);
     subs_.push_back(nh.subscribe("manipulator/status", 20, &HarvestNode::onManipulator, this));
     subs_.push_back(nh.subscribe("navigation/status", 20, &HarvestNode::onNavigation, this));
@@ -117,6 +118,7 @@ class HarvestNode {
     if (out.nav) nav_cmd_pub_.publish(cotton_rover::nodes::toMsg(*out.nav, now));
     state_pub_.publish(cotton_rover::nodes::toMsg(out.status, now));
     for (const auto& e : out.events) {
+      event_pub_.publish(cotton_rover::nodes::toMsg(e, now));
       if (e.type == ct::HarvestEvent::kFault)
         ROS_ERROR("harvest: %s %s", ct::eventTypeName(e.type), e.text.c_str());
       else if (e.type == ct::HarvestEvent::kWarning)
@@ -155,7 +157,7 @@ class HarvestNode {
   bool auto_started_ = false;
   bool estop_ = false;
   std::string last_state_;
-  ros::Publisher manip_cmd_pub_, nav_cmd_pub_, state_pub_, structure_pub_;
+  ros::Publisher manip_cmd_pub_, nav_cmd_pub_, state_pub_, event_pub_, structure_pub_;
   std::vector<ros::Subscriber> subs_;
   std::vector<ros::ServiceServer> services_;
   ros::Timer timer_;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cotton_rover/BollDetectionArray.h"
+#include "cotton_rover/HarvestEvent.h"
 #include "cotton_rover/HarvestState.h"
 #include "cotton_rover/ManipulatorCommand.h"
 #include "cotton_rover/ManipulatorStatus.h"
@@ -104,6 +105,19 @@ inline HarvestState toMsg(const task::HarvestStatus& s, const ros::Time& stamp) 
   m.bolls_uncertain = s.bolls_uncertain;
   m.distance_travelled = std::isfinite(s.distance_travelled) ? static_cast<float>(s.distance_travelled) : 0.0f;
   m.elapsed = std::isfinite(s.elapsed) ? static_cast<float>(s.elapsed) : 0.0f;
+  return m;
+}
+
+static_assert(HarvestEvent::WARNING == task::HarvestEvent::kWarning &&
+                  HarvestEvent::PICK_CONFIRMED == task::HarvestEvent::kPickConfirmed,
+              "HarvestEvent.msg numbers the event types as task::HarvestEvent");
+inline HarvestEvent toMsg(const task::HarvestEvent& e, const ros::Time& stamp) {
+  HarvestEvent m;
+  m.header.stamp = std::isfinite(e.stamp) && e.stamp > 0.0 ? ros::Time(e.stamp) : stamp;
+  m.type = static_cast<uint8_t>(e.type);  // same numbering as HarvestEvent.msg
+  m.type_name = task::eventTypeName(e.type);
+  m.boll_id = e.boll_id;
+  m.text = e.text;
   return m;
 }
 
