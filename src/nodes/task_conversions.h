@@ -108,8 +108,8 @@ inline HarvestState toMsg(const task::HarvestStatus& s, const ros::Time& stamp) 
   return m;
 }
 
-static_assert(HarvestEvent::WARNING == task::HarvestEvent::kWarning &&
-                  HarvestEvent::PICK_CONFIRMED == task::HarvestEvent::kPickConfirmed,
+static_assert(int{HarvestEvent::WARNING} == int{task::HarvestEvent::kWarning} &&
+                  int{HarvestEvent::PICK_CONFIRMED} == int{task::HarvestEvent::kPickConfirmed},
               "HarvestEvent.msg numbers the event types as task::HarvestEvent");
 inline HarvestEvent toMsg(const task::HarvestEvent& e, const ros::Time& stamp) {
   HarvestEvent m;
