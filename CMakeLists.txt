@@ -220,8 +220,11 @@ target_compile_definitions(evaluate_navigation PRIVATE
   COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # scripts/evaluate harvest: the whole harvest in lock-step, the paper's picking table
-add_executable(evaluate_harvest src/tools/evaluate_harvest.cpp)
-target_link_libraries(evaluate_harvest ${PROJECT_NAME}_config ${PROJECT_NAME}_eval)
+# (--record DIR: the run as a field run directory, src/tools/harvest_recorder.cpp)
+add_executable(evaluate_harvest src/tools/evaluate_harvest.cpp src/tools/harvest_recorder.cpp)
+target_link_libraries(evaluate_harvest ${PROJECT_NAME}_config ${PROJECT_NAME}_eval ${PROJECT_NAME}_common
+  ${catkin_LIBRARIES})
+add_dependencies(evaluate_harvest ${PROJECT_NAME}_generate_messages_cpp)
 target_compile_definitions(evaluate_harvest PRIVATE
   COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -203,21 +203,31 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
   double perception_seconds = 0.0;
   machine.start();
 
+  if (opt.observer) opt.observer->onStart(world, *path);
+  std::vector<perception::FrameResult> frame_results;
+  std::vector<double> frame_seconds;
   while (true) {
     const double t = world.time();
     const sim::RoverTruth truth = world.truth();
-    for (const auto& s : world.drainDriveStatus()) {
+    const std::vector<sim::ImuSample> imu = world.drainImu();
+    const std::vector<sim::GpsSample> gps = world.drainGps();
+    const std::vector<sim::DriveControllerStatus> drive_statuses = world.drainDriveStatus();
+    for (const auto& s : drive_statuses) {
       drive = s;
       have_drive = true;
     }
-    for (const auto& s : world.drainManipulatorStatus()) {
+    const std::vector<sim::ManipulatorControllerStatus> manip_statuses = world.drainManipulatorStatus();
+    for (const auto& s : manip_statuses) {
       manip = s;
       have_manip = true;
     }
     r.pick_events += static_cast<int>(world.drainPickEvents().size());
 
     // Perception on every new frame, with the (optionally noisy) pose of the rover at capture.
-    for (const sim::StereoFrame& f : world.drainCameraFrames()) {
+    const std::vector<sim::StereoFrame> frames = world.drainCameraFrames();
+    frame_results.clear();
+    frame_seconds.clear();
+    for (const sim::StereoFrame& f : frames) {
       Eigen::Isometry3d map_from_base = truth.base_in_map;
       if (opt.pose_noise > 0.0)
         map_from_base.translation() += opt.pose_noise * Eigen::Vector3d(gauss(rng), gauss(rng), 0.0);
@@ -229,8 +239,13 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
               ? perception.processDetections(stamp, truthDetections(f, opt.truth_min_visible), f.left, f.right, cam,
                                              map_from_left, manip_from_left)
               : perception.process(stamp, f.left, f.right, cam, map_from_left, manip_from_left);
-      perception_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
+      const double cpu = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
+      perception_seconds += cpu;
       ++r.frames;
+      if (opt.observer) {
+        frame_results.push_back(fr);
+        frame_seconds.push_back(cpu);
+      }
       if (!fr.ok) continue;
       PendingFrame p;
       p.stamp = stamp;
@@ -297,9 +312,9 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
     }
     const task::HarvestOutputs out = machine.update(in);
     if (out.nav) applyNavigation(*out.nav, navigator, path);
-    world.setManipulatorCommand(
-        toSim(commander.command(out.manip, manip.horizontal_position_steps, manip.vertical_position_steps,
-                                manip.busy)));
+    const task::ManipulatorCommandOut manip_cmd =
+        commander.command(out.manip, manip.horizontal_position_steps, manip.vertical_position_steps, manip.busy);
+    world.setManipulatorCommand(toSim(manip_cmd));
     for (const auto& e : out.events) {
       if (e.type == task::HarvestEvent::kPickStarted) attempted_ids.insert(e.boll_id);
       if (e.type == task::HarvestEvent::kBollSkipped) skipped_ids.insert(e.boll_id);
@@ -328,7 +343,27 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
     const std::string state = machine.activeState();
     const bool ended = out.status.state.rfind("FINISHED", 0) == 0 || out.status.state.rfind("FAULT", 0) == 0 ||
                        (!out.status.running && t - t0 > 1.0);
-    if (ended || t - t0 >= opt.timeout) {
+    const bool last = ended || t - t0 >= opt.timeout;
+    if (opt.observer) {
+      HarvestRunStep step;
+      step.time = t;
+      step.elapsed = t - t0;
+      step.truth = &truth;
+      step.imu = &imu;
+      step.gps = &gps;
+      step.drive = &drive_statuses;
+      step.manipulator = &manip_statuses;
+      step.frames = &frames;
+      step.frame_results = &frame_results;
+      step.frame_seconds = &frame_seconds;
+      step.navigation = &nav_out;
+      step.harvest = &out;
+      step.manipulator_command = &manip_cmd;
+      step.field = &world.field();
+      step.last = last;
+      opt.observer->onStep(step);
+    }
+    if (last) {
       r.final_state = out.status.state;
       r.finished = out.status.state.rfind("FINISHED", 0) == 0;
       r.message = r.finished ? "finished" : (ended ? out.status.fault : "timeout after " + std::to_string(opt.timeout) + " s");

@@ -93,12 +93,25 @@ int main(int argc, char** argv) {
   ros::Time end;
   std::string outcome;
   ros::Time first;
+  ros::WallTime last_progress = ros::WallTime::now();
   while (ros::ok()) {
     ros::spinOnce();
     rate.sleep();
     const ros::Time now = ros::Time::now();
     if (now.isZero()) continue;
     if (first.isZero()) first = now;
+    // A progress line every 10 s of wall time, so that a newcomer sees the demo is alive.
+    if ((ros::WallTime::now() - last_progress).toSec() >= 10.0) {
+      last_progress = ros::WallTime::now();
+      if (state)
+        std::printf("demo: progress: %.1f s of harvest, %.2f of %.1f m along the path, %u bolls picked (machine "
+                    "count), state %s\n",
+                    state->elapsed, state->distance_travelled, path->length(), state->bolls_picked,
+                    state->state.c_str());
+      else
+        std::printf("demo: progress: waiting for the harvest to start (%.0f s of sim time)\n", (now - first).toSec());
+      std::fflush(stdout);
+    }
     if (outcome.empty()) {
       if (state && demo.started() && !state->running) {
         outcome = state->fault.empty() ? "ended in " + state->state : "FAULT: " + state->fault;

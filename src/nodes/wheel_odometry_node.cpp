@@ -8,6 +8,7 @@
 
 #include "cotton_rover/DriveStatus.h"
 #include "cotton_rover/common/wheel_odometry.h"
+#include "conversions.h"
 #include "ros_params.h"
 
 using cotton_rover::DriveStatus;
@@ -20,7 +21,6 @@ int main(int argc, char** argv) {
   cotton_rover::common::WheelOdometryParams params;
   if (!cotton_rover::nodes::loadParamsOrComplain(pnh, params)) return 1;
   // REP-105: a twist of base_link, reported in the odom frame.
-  const std::string frame_id = "odom", child_frame_id = "base_link";
 
   WheelOdometry odometry(params);
   ros::Publisher pub = nh.advertise<nav_msgs::Odometry>("wheel_odom", 20);
@@ -62,17 +62,7 @@ int main(int argc, char** argv) {
             ROS_WARN_THROTTLE(5.0, "wheel_odometry: %s", last_problem.c_str());
             return;
         }
-        nav_msgs::Odometry odom;
-        odom.header.stamp = m->header.stamp;
-        odom.header.frame_id = frame_id;
-        odom.child_frame_id = child_frame_id;
-        odom.pose.covariance[0] = -1.0;  // twist only
-        odom.twist.twist.linear.x = twist.speed;
-        odom.twist.twist.angular.z = twist.yaw_rate;
-        // Planar rover: vy, vz, roll and pitch rates are zero with small variance.
-        for (int i = 0; i < 6; ++i) odom.twist.covariance[i * 7] = 1e-4;
-        odom.twist.covariance[0] = params.speed_variance;
-        odom.twist.covariance[35] = params.yaw_rate_variance;
+        const nav_msgs::Odometry odom = cotton_rover::nodes::toWheelOdometry(twist, m->header.stamp, params);
         ++published;
         last_problem.clear();
         pub.publish(odom);

@@ -5,11 +5,12 @@
 //
 //   evaluate_harvest [--scenario FILE] [--navigation FILE] [--detector FILE] [--harvest FILE]
 //       [--set key=value]... [--json OUT] [--timeout S] [--latency S] [--pose-noise M]
-//       [--truth-detections] [--log] [--seeds N]
+//       [--truth-detections] [--log] [--seeds N] [--record DIR [--record-images HZ]]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -17,6 +18,7 @@
 #include <sys/stat.h>
 #include <vector>
 
+#include "harvest_recorder.h"
 #include "tool_common.h"
 #include "cotton_rover/common/yaml_param_reader.h"
 #include "cotton_rover/eval/harvest_run.h"
@@ -43,7 +45,7 @@ int usage(const std::string& error) {
   std::cerr << "usage: evaluate harvest [--scenario FILE] [--navigation FILE] [--detector FILE]\n"
                "         [--harvest FILE] [--set key=value]... [--json OUT] [--timeout S]\n"
                "         [--latency S] [--pose-noise M] [--lead-in M] [--truth-detections] [--log]\n"
-               "         [--seeds N]\n"
+               "         [--seeds N] [--record DIR [--record-images HZ]]\n"
                "  --scenario    simulator scenario (default config/scenarios/paper_picking.yaml)\n"
                "  --navigation  navigation parameters (default config/navigation.yaml); the path is\n"
                "                generated from the scenario's rows\n"
@@ -59,6 +61,10 @@ int usage(const std::string& error) {
                "  --log         print every state transition\n"
                "  --seeds N     N fields: the scenario's seed, seed+1, ... (rows regenerated for each);\n"
                "                prints each seed's picking table, then mean and worst (default 1)\n"
+               "  --record DIR  write the run (first seed) as a field run directory: run.yaml, path.path,\n"
+               "                run_0.bag with the rover's topics, counts.csv from the truth, for\n"
+               "                scripts/replay and scripts/report (docs/field_runs.md)\n"
+               "  --record-images HZ  stereo pairs per second in the bag (default 0: none)\n"
                "  --json OUT    the figures: the first seed's at the top level, and \"mean\", \"worst\"\n"
                "                and \"seeds\" (asr, mrr, mrr_reachable, seconds_per_boll, count_error)\n";
   return 2;
@@ -144,6 +150,8 @@ int main(int argc, char** argv) {
   bool print_log = false;
   double lead_in = 1.2;  // [m] the scenario starts the rover 1 m before the row
   int seeds = 1;
+  std::string record_dir;
+  double record_images = 0.0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const auto next = [&](std::string& out) {
@@ -165,6 +173,8 @@ int main(int argc, char** argv) {
     else if (a == "--truth-detections") opt.truth_detections = true;
     else if (a == "--lead-in" && next(v)) lead_in = std::stod(v);
     else if (a == "--seeds" && next(v)) seeds = std::stoi(v);
+    else if (a == "--record" && next(v)) record_dir = v;
+    else if (a == "--record-images" && next(v)) record_images = std::stod(v);
     else if (a == "-h" || a == "--help") return usage("");
     else return usage("unknown or incomplete argument " + a);
   }
@@ -222,7 +232,28 @@ int main(int argc, char** argv) {
       path = std::make_shared<cc::Path>(ev::harvestPathForScenario(wk, nav, lead_in));
       std::printf("\n== seed %d: path %.2f m (the scenario's rows with a lead-in)\n", wk.seed, path->length());
       std::fflush(stdout);
-      r = ev::runHarvest(wk, nav, path, det.perception, harvest.harvest, reach, opt);
+      std::unique_ptr<cotton_rover::tools::HarvestRecorder> recorder;
+      ev::HarvestRunOptions ok = opt;
+      if (k == 0 && !record_dir.empty()) {
+        cotton_rover::tools::HarvestRecorderOptions ro;
+        ro.run_dir = record_dir;
+        ro.image_rate = record_images;
+        const std::string wheel_file = defaultFile("config/wheel_odometry.yaml");
+        const auto errors_w = cm::loadParams(cm::YamlParamReader::fromFile(wheel_file), ro.wheel_odometry);
+        if (!errors_w.empty()) throw std::invalid_argument(wheel_file + ": " + cm::joinErrors(errors_w));
+        recorder = std::make_unique<cotton_rover::tools::HarvestRecorder>(ro);
+        ok.observer = recorder.get();
+      }
+      r = ev::runHarvest(wk, nav, path, det.perception, harvest.harvest, reach, ok);
+      if (recorder) {
+        std::vector<std::string> fields{"scenario: \"" + scenario + "\"", "seed: " + std::to_string(wk.seed),
+                                        "pose_source: truth", std::string("detector: \"") +
+                                            (opt.truth_detections ? "truth" : det.perception.detector.model_weights) + "\""};
+        for (const auto& s : sets) fields.push_back("# --set " + s);
+        recorder->finish(r, {scenario, nav_file, det_file, harvest_file}, fields);
+        std::printf("evaluate harvest: recorded %ld messages into %s (run directory %s)\n", recorder->messages(),
+                    recorder->bagFile().c_str(), record_dir.c_str());
+      }
     } catch (const std::exception& e) {
       std::cerr << "evaluate harvest: " << e.what() << "\n";
       return 1;
@@ -277,6 +308,7 @@ int main(int argc, char** argv) {
   }
   if (!json.empty()) {
     std::ofstream o(json);
+    o << std::setprecision(10);
     const auto& r = first;
     const auto& t = r.picking;
     o << "{\n  \"scenario\": " << jsonString(scenario) << ",\n  \"seed\": " << world.seed
@@ -289,6 +321,14 @@ int main(int argc, char** argv) {
       << ",\n  \"duration\": " << t.duration << ",\n  \"distance\": " << t.distance
       << ",\n  \"navigation_mean\": " << (r.navigation.empty() ? 0.0 : r.navigation.front().stats.mean)
       << ",\n  \"navigation_max\": " << (r.navigation.empty() ? 0.0 : r.navigation.front().stats.max)
+      << ",\n  \"navigation\": [";
+    for (size_t k = 0; k < r.navigation.size(); ++k) {
+      const auto& st = r.navigation[k].stats;
+      o << (k ? ", " : "") << "{\"label\": " << jsonString(r.navigation[k].label) << ", \"count\": " << st.count
+        << ", \"mean\": " << st.mean << ", \"median\": " << st.median << ", \"std\": " << st.std
+        << ", \"min\": " << st.min << ", \"max\": " << st.max << "}";
+    }
+    o << "]"
       << ",\n  \"frames\": " << r.frames << ",\n  \"perception_ms\": " << r.perception_ms
       << ",\n  \"machine_picked\": " << r.status.bolls_picked << ",\n  \"machine_dropped\": " << r.status.bolls_dropped
       << ",\n  \"machine_uncertain\": " << r.status.bolls_uncertain << ",\n  \"wall_seconds\": " << r.wall_seconds

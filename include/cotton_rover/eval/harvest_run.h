@@ -28,6 +28,36 @@
 namespace cotton_rover {
 namespace eval {
 
+/// What one lock-step step produced, handed to a HarvestRunObserver.  Every pointer is valid
+/// during the call only; the vectors hold what the simulator produced since the previous step.
+struct HarvestRunStep {
+  double time = 0.0;                                   ///< simulator time [s]
+  double elapsed = 0.0;                                ///< since the start of the harvest [s]
+  const sim::RoverTruth* truth = nullptr;
+  const std::vector<sim::ImuSample>* imu = nullptr;    ///< both IMUs (frame_id tells which)
+  const std::vector<sim::GpsSample>* gps = nullptr;
+  const std::vector<sim::DriveControllerStatus>* drive = nullptr;
+  const std::vector<sim::ManipulatorControllerStatus>* manipulator = nullptr;
+  /// Stereo frames captured, with the perception result and CPU time [s] of each (same order).
+  const std::vector<sim::StereoFrame>* frames = nullptr;
+  const std::vector<perception::FrameResult>* frame_results = nullptr;
+  const std::vector<double>* frame_seconds = nullptr;
+  const control::NavigatorOutput* navigation = nullptr;     ///< includes the drive command
+  const task::HarvestOutputs* harvest = nullptr;            ///< status, events, navigation request
+  const task::ManipulatorCommandOut* manipulator_command = nullptr;
+  const sim::Field* field = nullptr;
+  bool last = false;                                   ///< the run ends after this step
+};
+
+/// Sees a lock-step harvest as it runs (`evaluate harvest --record` writes it as a field bag).
+class HarvestRunObserver {
+ public:
+  virtual ~HarvestRunObserver() = default;
+  /// Once, before the first step, with the simulator as built and the path followed.
+  virtual void onStart(const sim::World& world, const control::Path& path) = 0;
+  virtual void onStep(const HarvestRunStep& step) = 0;
+};
+
 struct HarvestRunOptions {
   double timeout = 900.0;            ///< simulated time limit [s]
   double detection_latency = 0.1;    ///< capture to task [s] (inference + transport)
@@ -38,6 +68,7 @@ struct HarvestRunOptions {
   /// truth_min_visible; stereo and tracker still run): fast runs for tuning the task.
   bool truth_detections = false;
   double truth_min_visible = 0.3;    ///< [0..1] with truth_detections
+  HarvestRunObserver* observer = nullptr;  ///< sees every step (not owned; null = none)
 };
 
 /// Why the present bolls that the end-effector never reached were not (ground truth + the
