@@ -162,6 +162,7 @@ target_link_libraries(${PROJECT_NAME}_localization ${PROJECT_NAME}_common
 # localization_sim: the localisation cores against the simulator's ground truth (benchmark, test)
 add_library(${PROJECT_NAME}_localization_sim
   src/localization/sim_benchmark.cpp
+  src/localization/sim_inputs.cpp
 )
 target_link_libraries(${PROJECT_NAME}_localization_sim ${PROJECT_NAME}_localization
   ${PROJECT_NAME}_control ${PROJECT_NAME}_sim ${PROJECT_NAME}_common)
@@ -210,7 +211,7 @@ add_library(${PROJECT_NAME}_eval
   src/eval/picking_table.cpp
 )
 target_link_libraries(${PROJECT_NAME}_eval ${PROJECT_NAME}_config ${PROJECT_NAME}_control
-  ${PROJECT_NAME}_perception ${PROJECT_NAME}_sim ${PROJECT_NAME}_task)
+  ${PROJECT_NAME}_perception ${PROJECT_NAME}_sim ${PROJECT_NAME}_task ${PROJECT_NAME}_localization_sim)
 
 # ---------------------------------------------------------------- tools (no roscore)
 # scripts/evaluate navigation: the paper's Table 2 from a lock-step run

@@ -1,5 +1,6 @@
 // Controller + simulator in lock-step (see navigation_run.h).
 #include "cotton_rover/eval/navigation_run.h"
+#include "cotton_rover/localization/sim_inputs.h"
 
 #include <algorithm>
 #include <cmath>
@@ -144,6 +145,20 @@ RunResult runNavigation(const sim::WorldParams& world_params,
     throw std::invalid_argument("follow refused: " + navigator.message());
 
   const double period = 1.0 / nav.update_rate;
+  // Localisation in the loop: the filter runs from power-up; the rover waits, standing, for the
+  // first fused fix (the rover's navigation node waits for its pose topic the same way).
+  std::unique_ptr<localization::SimLocalizer> localizer;
+  if (opt.localization) {
+    localizer = std::make_unique<localization::SimLocalizer>(*opt.localization, world_params, opt.wheel_odometry);
+    Eigen::Vector3d est;
+    while (!localizer->pose(world.time(), est)) {
+      if (world.time() > opt.localization_warmup)
+        throw std::runtime_error("localisation gave no pose within " + fmt(opt.localization_warmup, 1) +
+                                 " s (no fix fused)");
+      localizer->add(world.drainImu(), world.drainGps(), world.drainDriveStatus());
+      world.advance(period);
+    }
+  }
   const double t0 = world.time();
   std::mt19937_64 rng(opt.noise_seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
@@ -155,9 +170,14 @@ RunResult runNavigation(const sim::WorldParams& world_params,
   PathErrorTracker tracker(path, nav.navigator.pursuit.acquire_heading);
   double odometer0 = std::numeric_limits<double>::quiet_NaN();
 
+  r.localization = localizer != nullptr;
+  double pose_time = t0;
+  common::Pose2D estimate;
+  std::vector<double> pose_errors;
   while (true) {
     const double t = world.time();
-    for (const auto& s : world.drainDriveStatus()) {
+    const std::vector<sim::DriveControllerStatus> statuses = world.drainDriveStatus();
+    for (const auto& s : statuses) {
       status = s;
       have_status = true;
     }
@@ -167,12 +187,23 @@ RunResult runNavigation(const sim::WorldParams& world_params,
     control::NavigatorInput in;
     in.time = t;
     in.pose = front;
+    if (localizer) {
+      localizer->add(world.drainImu(), world.drainGps(), statuses);
+      Eigen::Vector3d est;
+      if (localizer->pose(t, est)) {
+        estimate.x = est.x();
+        estimate.y = est.y();
+        estimate.yaw = est.z();
+        pose_time = t;
+      }
+      in.pose = estimate;  // the last good estimate; the navigator judges its age
+    }
     if (opt.pose_noise > 0.0) {
       in.pose.x += opt.pose_noise * gauss(rng);
       in.pose.y += opt.pose_noise * gauss(rng);
     }
     if (opt.pose_noise_yaw > 0.0) in.pose.yaw += opt.pose_noise_yaw * gauss(rng);
-    in.pose_time = t;
+    in.pose_time = localizer ? pose_time : t;
     if (have_status) {
       in.speed = status.speed;
       in.odometer = nav.encoder.odometer(status.encoder_left_ticks, status.encoder_right_ticks);
@@ -203,6 +234,7 @@ RunResult runNavigation(const sim::WorldParams& world_params,
     row.cross_track = out.status.cross_track_error;
     row.state = control::navStateName(out.status.state);
     row.ground_zone = truth.ground_zone;
+    row.pose_error = std::hypot(in.pose.x - front.x, in.pose.y - front.y);
     if (where != PathErrorTracker::Where::kNotFound) {
       row.along = e.along;
       row.global_error = e.global_error;
@@ -215,6 +247,7 @@ RunResult runNavigation(const sim::WorldParams& world_params,
       } else {
         row.sampled = true;
         r.samples.push_back(e);
+        pose_errors.push_back(row.pose_error);
       }
     }
     if (opt.keep_trace) r.trace.push_back(row);
@@ -243,6 +276,7 @@ RunResult runNavigation(const sim::WorldParams& world_params,
     world.advance(period);
   }
   r.table = segmentTable(r.samples, *path);
+  r.pose_error = computeStats(pose_errors);
   r.wall_seconds = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
   return r;
 }

@@ -1,6 +1,7 @@
 // The localisation cores against the simulator's ground truth: record a run once, replay it
 // through DualFilter with or without a GPS outage / the parameter filter, score and time it.
 #include "cotton_rover/localization/sim_benchmark.h"
+#include "cotton_rover/localization/sim_inputs.h"
 
 #include <time.h>
 
@@ -23,12 +24,6 @@ double processCpuSeconds() {
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-Eigen::Matrix3d matrix3(const std::array<double, 9>& a) {
-  Eigen::Matrix3d m;
-  for (int i = 0; i < 9; ++i) m(i / 3, i % 3) = a[i];
-  return m;
-}
-
 Eigen::Isometry3d translation(const std::vector<double>& p) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   if (p.size() == 3) T.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
@@ -36,49 +31,6 @@ Eigen::Isometry3d translation(const std::vector<double>& p) {
 }
 
 double yawOf(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
-
-// The same conversions the ROS side does (sim_conversions.h -> ros_conversions.h).
-ImuSample toSample(const sim::ImuSample& s) {
-  ImuSample o;
-  o.stamp = s.stamp_ns * 1e-9;
-  o.frame_id = s.frame_id;
-  o.orientation = s.orientation;
-  o.orientation_covariance = matrix3(s.orientation_covariance);
-  o.angular_velocity = s.angular_velocity;
-  o.angular_velocity_covariance = matrix3(s.angular_velocity_covariance);
-  o.linear_acceleration = s.linear_acceleration;
-  o.linear_acceleration_covariance = matrix3(s.linear_acceleration_covariance);
-  return o;
-}
-
-FixSample toSample(const sim::GpsSample& s) {
-  FixSample o;
-  o.stamp = s.stamp_ns * 1e-9;
-  o.frame_id = s.frame_id;
-  o.status = s.status;
-  o.latitude = s.latitude;
-  o.longitude = s.longitude;
-  o.altitude = s.altitude;
-  o.covariance = matrix3(s.position_covariance);
-  o.covariance_type = s.position_covariance_type;
-  return o;
-}
-
-// As the wheel_odometry node publishes /wheel_odom: twist only (pose covariance[0] = -1).
-OdomSample toSample(const common::WheelTwist& t, double stamp,
-                    const common::WheelOdometryParams& p) {
-  OdomSample o;
-  o.stamp = stamp;
-  o.frame_id = "odom";
-  o.child_frame_id = "base_link";
-  o.pose_covariance(0, 0) = -1.0;
-  o.linear_velocity = Eigen::Vector3d(t.speed, 0.0, 0.0);
-  o.angular_velocity = Eigen::Vector3d(0.0, 0.0, t.yaw_rate);
-  o.twist_covariance = Eigen::Matrix<double, 6, 6>::Identity() * 1e-4;
-  o.twist_covariance(0, 0) = p.speed_variance;
-  o.twist_covariance(5, 5) = p.yaw_rate_variance;
-  return o;
-}
 
 void feed(DualFilter& f, const SimInput& in) {
   switch (in.kind) {
@@ -195,14 +147,14 @@ SimRecording recordSimRun(const sim::WorldParams& world_params,
     for (const auto& s : world.drainImu()) {
       SimInput in;
       in.kind = s.frame_id == imu1_frame ? SimInput::kImu0 : SimInput::kImu1;
-      in.imu = toSample(s);
+      in.imu = fromSim(s);
       in.stamp = in.imu.stamp;
       batch.push_back(std::move(in));
     }
     for (const auto& s : world.drainGps()) {
       SimInput in;
       in.kind = SimInput::kFix;
-      in.fix = toSample(s);
+      in.fix = fromSim(s);
       in.stamp = in.fix.stamp;
       batch.push_back(std::move(in));
     }
@@ -217,7 +169,7 @@ SimRecording recordSimRun(const sim::WorldParams& world_params,
       last_twist = twist;
       SimInput in;
       in.kind = SimInput::kOdom;
-      in.odom = toSample(twist, stamp, odom_params);
+      in.odom = fromWheelTwist(twist, stamp, odom_params);
       in.stamp = stamp;
       batch.push_back(std::move(in));
     }

@@ -5,7 +5,9 @@
 //
 //   evaluate_navigation [--scenario FILE] [--config FILE] [--set key=value]... [--json OUT]
 //       [--csv OUT] [--path auto|config|scenario|FILE] [--pose-noise M] [--pose-noise-yaw RAD]
-//       [--timeout S] [--table table2|prelim]
+//       [--timeout S] [--table table2|prelim] [--pose filter|truth] [--localization FILE]
+//       [--seeds N]
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -24,6 +26,7 @@
 #include "cotton_rover/eval/error_stats.h"
 #include "cotton_rover/eval/navigation_run.h"
 #include "cotton_rover/eval/override_reader.h"
+#include "cotton_rover/localization/dual_filter.h"
 
 namespace cc = cotton_rover::control;
 namespace cm = cotton_rover::common;
@@ -43,7 +46,7 @@ int usage(const std::string& error) {
       << "usage: evaluate navigation [--scenario FILE] [--config FILE] [--set key=value]...\n"
          "         [--json OUT] [--csv OUT] [--path auto|config|scenario|FILE]\n"
          "         [--pose-noise M] [--pose-noise-yaw RAD] [--timeout S] [--table table2|prelim]\n"
-         "         [--save-path FILE]\n"
+         "         [--save-path FILE] [--pose filter|truth] [--localization FILE] [--seeds N]\n"
          "  --scenario  simulator scenario (default config/scenarios/paper_field.yaml)\n"
          "  --config    navigation parameters (default config/navigation.yaml)\n"
          "  --set       override a key by its YAML path: navigation keys (steering_rate=10,\n"
@@ -54,7 +57,13 @@ int usage(const std::string& error) {
          "              else one generated from them; config; scenario; or a path file\n"
          "  --save-path write the path followed (e.g. one generated from the scenario's rows)\n"
          "  --table     table2 (default): one run, the paper's Table 2 layout;\n"
-         "              prelim: the paper's preliminary experiment, one row per case\n";
+         "              prelim: the paper's preliminary experiment, one row per case\n"
+         "  --pose      filter (default): steer on the global filter's pose (dual EKF, navsat,\n"
+         "              parameter filter over the simulated IMUs, encoders and RTK-GPS, as on the\n"
+         "              rover); truth: on the simulator's true pose (a tuning aid)\n"
+         "  --localization  localisation parameters (default config/localization.yaml)\n"
+         "  --seeds N   N fields (the scenario's seed, seed+1, ...): each seed's table, then the\n"
+         "              mean and the worst over the seeds per segment\n";
   return 2;
 }
 
@@ -216,6 +225,20 @@ ev::ErrorStats rowStats(const ev::RunResult& r) {
   return ev::computeStats(v);
 }
 
+/// The conditions line of the pose the controller steered on.
+std::string poseLine(const ev::RunOptions& opt) {
+  std::string line = opt.localization
+                         ? "pose: the global filter's (localisation in the loop: dual EKF, navsat transform, "
+                           "parameter filter over the simulated IMUs, wheel encoders and RTK-GPS)"
+                         : "pose: the simulator's ground truth (--pose truth: a tuning aid, not the rover's case)";
+  if (opt.pose_noise > 0.0 || opt.pose_noise_yaw > 0.0) {
+    char b[128];
+    std::snprintf(b, sizeof b, " + Gaussian noise (sigma %.3f m, %.4f rad)", opt.pose_noise, opt.pose_noise_yaw);
+    line += b;
+  }
+  return line;
+}
+
 void printTable2(const Setup& s, const ev::RunResult& r, const std::string& scenario,
                  const ev::RunOptions& opt, const std::vector<std::string>& sets) {
   std::printf("evaluate navigation: %s, seed %d, %s\n", scenario.c_str(), s.world.seed,
@@ -237,13 +260,10 @@ void printTable2(const Setup& s, const ev::RunResult& r, const std::string& scen
               p.steering_rate, s.nav.update_rate, p.pursuit.lookahead_base,
               p.pursuit.lookahead_gain, p.pursuit.lookahead_min, p.pursuit.lookahead_max,
               p.pursuit.path_error_gain, p.pursuit.prediction_time, p.speed.cruise_speed);
-  if (opt.pose_noise > 0.0 || opt.pose_noise_yaw > 0.0)
-    std::printf("pose: simulator ground truth + Gaussian noise (sigma %.3f m, %.4f rad); "
-                "localisation is not wired into the evaluation yet\n",
-                opt.pose_noise, opt.pose_noise_yaw);
-  else
-    std::printf("pose: simulator ground truth, no noise; localisation is not wired into the "
-                "evaluation yet\n");
+  std::printf("%s\n", poseLine(opt).c_str());
+  if (r.localization)
+    std::printf("localisation in the loop: |steering pose - true base_link| mean %.3f m, max %.3f m over the "
+                "counted steps\n", r.pose_error.mean, r.pose_error.max);
   std::printf("result: %s (%s) after %.1f s simulated, %.1f m driven (encoders %.1f m), "
               "%.2f s CPU (%.0fx real time)\n",
               r.finished ? "FINISHED" : r.final_state.c_str(), r.message.c_str(), r.duration,
@@ -269,9 +289,65 @@ void printTable2(const Setup& s, const ev::RunResult& r, const std::string& scen
               ev::tableEntry(r.table, "overall").max <= 0.25 ? "met" : "MISSED");
 }
 
-bool writeJson(const std::string& file, const Setup& s, const ev::RunResult& r,
-               const std::string& scenario, const std::string& config, const ev::RunOptions& opt,
-               const std::vector<std::string>& sets) {
+/// Per segment label: the mean over the seeds of each figure, and the worst (largest) of each.
+struct SeedSummary {
+  std::vector<std::string> labels;  ///< in the first seed's table order, then "rows"
+  std::map<std::string, ev::ErrorStats> mean, worst;
+};
+
+SeedSummary summarise(const std::vector<ev::RunResult>& runs) {
+  SeedSummary out;
+  std::map<std::string, int> n;
+  auto add = [&](const std::string& label, const ev::ErrorStats& st) {
+    if (!n.count(label)) out.labels.push_back(label);
+    ev::ErrorStats& m = out.mean[label];
+    ev::ErrorStats& w = out.worst[label];
+    const int k = ++n[label];
+    m.mean += (st.mean - m.mean) / k;
+    m.median += (st.median - m.median) / k;
+    m.std += (st.std - m.std) / k;
+    m.min += (st.min - m.min) / k;
+    m.max += (st.max - m.max) / k;
+    m.count += st.count;
+    w.mean = std::max(w.mean, st.mean);
+    w.median = std::max(w.median, st.median);
+    w.std = std::max(w.std, st.std);
+    w.min = std::max(w.min, st.min);
+    w.max = std::max(w.max, st.max);
+    w.count += st.count;
+  };
+  for (const auto& r : runs) {
+    for (const auto& e : r.table) add(e.label, e.stats);
+    add("rows", rowStats(r));
+  }
+  return out;
+}
+
+void printSummary(const std::vector<int>& seeds, const std::vector<ev::RunResult>& runs,
+                  const ev::RunOptions& opt) {
+  const SeedSummary sum = summarise(runs);
+  std::printf("\nover %zu seeds (%d..%d); %s\n", runs.size(), seeds.front(), seeds.back(), poseLine(opt).c_str());
+  std::printf("  absolute path error [m] of the true base_link; \"mean of seeds\" averages each seed's figure,\n"
+              "  \"worst seed\" takes the largest\n  %-8s %6s %8s %8s %8s   %8s %8s\n", "segment", "", "mean", "median", "max",
+              "mean", "max");
+  std::printf("  %-8s %6s %26s   %17s\n", "", "", "---- mean of seeds ----", "-- worst seed --");
+  for (const auto& label : sum.labels) {
+    const auto& m = sum.mean.at(label);
+    const auto& w = sum.worst.at(label);
+    std::printf("  %-8s %6s %8.3f %8.3f %8.3f   %8.3f %8.3f\n", label.c_str(), "", m.mean, m.median, m.max, w.mean,
+                w.max);
+  }
+  for (size_t k = 0; k < runs.size(); ++k) {
+    const ev::ErrorStats o = ev::tableEntry(runs[k].table, "overall");
+    std::printf("  seed %-6d overall mean %.3f max %.3f, rows mean %.3f; %s%s\n", seeds[k], o.mean, o.max,
+                rowStats(runs[k]).mean, runs[k].finished ? "finished" : "NOT finished: ", runs[k].finished ? "" : runs[k].message.c_str());
+  }
+}
+
+bool writeJson(const std::string& file, const Setup& s, const std::vector<ev::RunResult>& runs,
+               const std::vector<int>& seeds, const std::string& scenario, const std::string& config,
+               const ev::RunOptions& opt, const std::vector<std::string>& sets) {
+  const ev::RunResult& r = runs.front();
   std::ofstream o(file);
   if (!o) return false;
   o.precision(6);
@@ -279,8 +355,10 @@ bool writeJson(const std::string& file, const Setup& s, const ev::RunResult& r,
     << jsonString(config) << ",\n  \"overrides\": [";
   for (size_t i = 0; i < sets.size(); ++i) o << (i ? ", " : "") << jsonString(sets[i]);
   o << "],\n  \"path\": " << jsonString(s.path_description) << ",\n  \"path_length\": "
-    << r.path_length << ",\n  \"pose_source\": \"ground_truth\",\n  \"pose_noise\": "
-    << opt.pose_noise << ",\n  \"localization\": false,\n  \"finished\": "
+    << r.path_length << ",\n  \"pose_source\": \"" << (r.localization ? "global_filter" : "ground_truth")
+    << "\",\n  \"pose_noise\": " << opt.pose_noise << ",\n  \"localization\": "
+    << (r.localization ? "true" : "false") << ",\n  \"pose_error\": " << jsonStats(r.pose_error)
+    << ",\n  \"finished\": "
     << (r.finished ? "true" : "false") << ",\n  \"final_state\": " << jsonString(r.final_state)
     << ",\n  \"message\": " << jsonString(r.message) << ",\n  \"duration\": " << r.duration
     << ",\n  \"distance\": " << r.distance << ",\n  \"encoder_distance\": "
@@ -295,7 +373,26 @@ bool writeJson(const std::string& file, const Setup& s, const ev::RunResult& r,
   for (size_t i = 0; i < paper.size(); ++i)
     o << (i ? "," : "") << "\n    " << jsonString(paper[i].label) << ": "
       << jsonStats(paper[i].stats);
-  o << "\n  }\n}\n";
+  o << "\n  },\n  \"summary\": {";
+  const SeedSummary sum = summarise(runs);
+  for (size_t i = 0; i < sum.labels.size(); ++i) {
+    const std::string& label = sum.labels[i];
+    const auto& m = sum.mean.at(label);
+    const auto& w = sum.worst.at(label);
+    o << (i ? "," : "") << "\n    " << jsonString(label) << ": {\"mean\": " << m.mean << ", \"median\": " << m.median
+      << ", \"std\": " << m.std << ", \"max\": " << w.max << ", \"mean_of_max\": " << m.max
+      << ", \"worst_mean\": " << w.mean << "}";
+  }
+  o << "\n  },\n  \"seeds\": [";
+  for (size_t k = 0; k < runs.size(); ++k) {
+    o << (k ? "," : "") << "\n    {\"seed\": " << seeds[k] << ", \"finished\": " << (runs[k].finished ? "true" : "false")
+      << ", \"pose_error\": " << jsonStats(runs[k].pose_error) << ", \"rows\": " << jsonStats(rowStats(runs[k]))
+      << ", \"segments\": {";
+    for (size_t i = 0; i < runs[k].table.size(); ++i)
+      o << (i ? ", " : "") << jsonString(runs[k].table[i].label) << ": " << jsonStats(runs[k].table[i].stats);
+    o << "}}";
+  }
+  o << "\n  ]\n}\n";
   return static_cast<bool>(o);
 }
 
@@ -347,9 +444,8 @@ int runPrelim(const std::string& scenario, const std::string& config,
   }
   bool first_json = true;
   std::printf("preliminary experiment (paper: 10 Hz vs 3/1 Hz, L = 1 vs 3 m, K = 0 vs 1.5) on "
-              "%s; look-ahead fixed (lookahead_gain 0, base = min = max = L); pose: ground truth "
-              "(localisation not wired in yet)\n",
-              scenario.c_str());
+              "%s; look-ahead fixed (lookahead_gain 0, base = min = max = L)\n%s\n",
+              scenario.c_str(), poseLine(opt).c_str());
   if (!base_sets.empty()) {
     std::printf("overrides:");
     for (const auto& x : base_sets) std::printf(" %s", x.c_str());
@@ -422,6 +518,8 @@ int main(int argc, char** argv) {
   std::string json, csv, path_choice = "auto", table = "table2", save_path;
   std::vector<std::string> sets;
   ev::RunOptions opt;
+  std::string pose = "filter", localization_file = defaultFile("config/localization.yaml");
+  double seeds_d = 1.0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](std::string& out) {
@@ -449,9 +547,29 @@ int main(int argc, char** argv) {
     else if (a == "--pose-noise") ok = number(opt.pose_noise);
     else if (a == "--pose-noise-yaw") ok = number(opt.pose_noise_yaw);
     else if (a == "--timeout") ok = number(opt.timeout) && opt.timeout > 0.0;
+    else if (a == "--pose") ok = value(pose) && (pose == "filter" || pose == "truth");
+    else if (a == "--localization") ok = value(localization_file);
+    else if (a == "--seeds") ok = number(seeds_d) && seeds_d >= 1.0 && seeds_d <= 1000.0 && seeds_d == std::floor(seeds_d);
     else if (a == "-h" || a == "--help") return usage("");
     else return usage("unknown argument " + a);
     if (!ok) return usage(a + " needs a valid value");
+  }
+  cotton_rover::localization::LocalizationParams localization;
+  if (pose == "filter") {
+    try {
+      const auto errors = cm::loadParams(cm::YamlParamReader::fromFile(localization_file), localization);
+      const std::string wheel_file = defaultFile("config/wheel_odometry.yaml");
+      auto werrors = cm::loadParams(cm::YamlParamReader::fromFile(wheel_file), opt.wheel_odometry);
+      if (!errors.empty() || !werrors.empty()) {
+        std::cerr << "evaluate navigation: bad parameters in " << localization_file << " / " << wheel_file << ":\n"
+                  << cm::joinErrors(errors) << cm::joinErrors(werrors) << "\n";
+        return 2;
+      }
+    } catch (const std::exception& ex) {
+      std::cerr << "evaluate navigation: " << ex.what() << "\n";
+      return 2;
+    }
+    opt.localization = &localization;
   }
   if (table == "prelim") return runPrelim(scenario, config, sets, path_choice, opt, json);
 
@@ -474,15 +592,28 @@ int main(int argc, char** argv) {
     }
   }
   opt.keep_trace = true;
-  ev::RunResult r;
-  try {
-    r = ev::runNavigation(s.world, s.nav, s.path, opt);
-  } catch (const std::exception& ex) {
-    std::cerr << "evaluate navigation: " << ex.what() << "\n";
-    return 1;
+  std::vector<ev::RunResult> runs;
+  std::vector<int> seeds;
+  const int base_seed = s.world.seed;
+  bool all_finished = true;
+  for (int k = 0; k < static_cast<int>(seeds_d); ++k) {
+    Setup sk = s;
+    sk.world.seed = base_seed + k;
+    if (k > 0) std::printf("\n== seed %d\n", sk.world.seed);
+    try {
+      runs.push_back(ev::runNavigation(sk.world, sk.nav, sk.path, opt));
+    } catch (const std::exception& ex) {
+      std::cerr << "evaluate navigation: " << ex.what() << "\n";
+      return 1;
+    }
+    seeds.push_back(sk.world.seed);
+    printTable2(sk, runs.back(), scenario, opt, sets);
+    all_finished = all_finished && runs.back().finished;
+    std::fflush(stdout);
   }
-  printTable2(s, r, scenario, opt, sets);
-  if (!json.empty() && !writeJson(json, s, r, scenario, config, opt, sets)) {
+  if (runs.size() > 1) printSummary(seeds, runs, opt);
+  const ev::RunResult& r = runs.front();
+  if (!json.empty() && !writeJson(json, s, runs, seeds, scenario, config, opt, sets)) {
     std::cerr << "evaluate navigation: cannot write " << json << "\n";
     return 1;
   }
@@ -490,5 +621,5 @@ int main(int argc, char** argv) {
     std::cerr << "evaluate navigation: cannot write " << csv << "\n";
     return 1;
   }
-  return r.finished ? 0 : 3;
+  return all_finished ? 0 : 3;
 }

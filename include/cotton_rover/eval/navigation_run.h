@@ -13,9 +13,11 @@
 /// extension of the first row) and after the path end are not counted.
 ///
 /// Each control period (1 / update_rate): drain the drive status (the latest one: encoder speed,
-/// odometer = mean of both wheels' ticks, measured articulation, faults), read the pose (ground
-/// truth, optionally with Gaussian noise: localisation is not wired in yet), run
-/// Navigator::update, send its DriveCommand to the world, advance the world by one period.
+/// odometer = mean of both wheels' ticks, measured articulation, faults), read the pose, run
+/// Navigator::update, send its DriveCommand to the world, advance the world by one period.  The
+/// pose is the global filter's (RunOptions::localization: the dual EKF, navsat transform and
+/// parameter filter over the simulator's IMUs, encoders and RTK-GPS, as on the rover) or the
+/// ground truth (a tuning aid), optionally with Gaussian noise.
 
 #include <cstdint>
 #include <memory>
@@ -24,7 +26,9 @@
 
 #include "cotton_rover/control/navigator.h"
 #include "cotton_rover/control/path.h"
+#include "cotton_rover/common/wheel_odometry.h"
 #include "cotton_rover/eval/error_stats.h"
+#include "cotton_rover/localization/dual_filter.h"
 #include "cotton_rover/sim/world.h"
 
 namespace cotton_rover {
@@ -56,6 +60,11 @@ struct RunOptions {
   uint64_t noise_seed = 1;        ///< seed of the pose noise
   double max_speed = 0.0;         ///< follow(max_speed); 0 = the configured cruise speed
   bool keep_trace = true;         ///< keep one TraceRow per control step
+  /// Localisation in the loop: steer on the global filter's pose (localization::SimLocalizer
+  /// with these parameters, the navsat datum at the scenario's origin); null = the true pose.
+  const localization::LocalizationParams* localization = nullptr;
+  common::WheelOdometryParams wheel_odometry;  ///< /wheel_odom from the encoders, with `localization`
+  double localization_warmup = 10.0;  ///< longest wait for the first fused fix, standing [s]
 };
 
 /// One control step, for CSV output and plots.
@@ -72,6 +81,7 @@ struct TraceRow {
   double cross_track = 0.0;            ///< navigator's signed cross-track error [m]
   double error = 0.0;                  ///< true closest distance to the path (tracked window) [m]
   double global_error = 0.0;           ///< true closest distance to any part of the path [m]
+  double pose_error = 0.0;             ///< |steering pose - true base_link|, horizontal [m]
   double along = 0.0;                  ///< true tracked arc length [m]
   int segment_index = 0;
   bool sampled = false;                ///< counted in the statistics
@@ -92,6 +102,8 @@ struct RunResult {
   size_t before_start = 0;        ///< steps not counted: rover not yet at the path start
   size_t after_end = 0;           ///< steps not counted: rover past the path end
   double wall_seconds = 0.0;      ///< CPU time of the run
+  bool localization = false;      ///< steered on the global filter's pose
+  ErrorStats pose_error;          ///< |steering pose - true base_link| over the counted steps [m]
   std::vector<ErrorSample> samples;   ///< counted steps
   std::vector<SegmentStats> table;    ///< segmentTable(samples, path)
   std::vector<TraceRow> trace;
