@@ -172,6 +172,7 @@ add_library(${PROJECT_NAME}_control
   src/control/field_path.cpp
   src/control/navigator.cpp
   src/control/path.cpp
+  src/control/pose_smoother.cpp
   src/control/pure_pursuit.cpp
   src/control/speed_pid.cpp
 )
@@ -340,6 +341,10 @@ install(DIRECTORY include/${PROJECT_NAME}/
 install(DIRECTORY config launch urdf
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
 )
+# the recorder of launch/include/record.launch (rover.launch record:=true)
+catkin_install_python(PROGRAMS scripts/record_run scripts/image_throttle
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
 
 # ---------------------------------------------------------------- tests
 if(CATKIN_ENABLE_TESTING)
@@ -489,6 +494,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_control
     test/unit/test_control_navigator.cpp
     test/unit/test_control_path.cpp
+    test/unit/test_control_pose_smoother.cpp
     test/unit/test_control_pursuit.cpp
     test/unit/test_control_speed.cpp
   )

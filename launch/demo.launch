@@ -8,13 +8,23 @@
        the navigation node steering on /odometry/global - follows the two rows and the headland
        turn; demo_navigation prints the paper's Table 2 of the true path error beside ours.
      demo:=drive: drive straight, hold an articulation on a circle, go silent; checks the
-       turning radius against Lf cot(gamma/2) and the time to safe outputs. -->
+       turning radius against Lf cot(gamma/2) and the time to safe outputs.
+     record:=true (default) records the run (docs/record.md) into $ROS_HOME/cotton_rover/runs,
+     without images unless record_images:=throttled|full. -->
 <launch>
   <arg name="rviz" default="false" doc="start rviz (needs a display)"/>
   <arg name="demo" default="harvest" doc="harvest, navigation or drive"/>
   <arg name="hardware" default="serial" doc="sim.launch hardware: serial (bridges + fake Arduinos) or topic"/>
   <arg name="realtime_factor" default="$(eval 1.0 if demo == 'harvest' else 2.0)" doc="sim seconds per wall second (the harvest renders and detects at 10 Hz: 1.0 on 2 cores)"/>
   <arg name="scenario" default="$(eval 'paper_picking.yaml' if demo == 'harvest' else 'paper_field.yaml')" doc="file in config/scenarios/"/>
+  <arg name="record" default="true" doc="record the run (sim.launch record, docs/record.md): a run directory in $ROS_HOME/cotton_rover/runs"/>
+  <arg name="record_images" default="none" doc="images in the record: none (default: the demo's frames are rendered from the scenario; throttled costs ~0.65 GB/min and ~25% of a core) | throttled (stereo pairs at 2 Hz) | full"/>
+  <arg name="notes" default="" doc="notes for the run's run.yaml"/>
+  <!-- the demo's own configs, for run.yaml; the harvest demo's path comes from the field description -->
+  <arg if="$(eval demo == 'harvest')" name="record_configs" value="$(find cotton_rover)/config/navigation.yaml $(find cotton_rover)/config/boll_detector.yaml $(find cotton_rover)/config/harvest.yaml $(find cotton_rover)/config/demo_harvest.yaml"/>
+  <arg if="$(eval demo == 'navigation')" name="record_configs" value="$(find cotton_rover)/config/navigation.yaml $(find cotton_rover)/config/demo_navigation.yaml"/>
+  <arg if="$(eval demo == 'drive')" name="record_configs" value="$(find cotton_rover)/config/demo_drive.yaml"/>
+  <arg unless="$(eval demo in ('harvest', 'navigation', 'drive'))" name="record_configs" value=""/>
 
   <include file="$(find cotton_rover)/launch/sim.launch">
     <arg name="rviz" value="$(arg rviz)"/>
@@ -23,6 +33,12 @@
     <arg name="realtime_factor" value="$(arg realtime_factor)"/>
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="localization" value="$(eval demo != 'drive')"/>
+    <arg name="record" value="$(arg record)"/>
+    <arg name="record_images" value="$(arg record_images)"/>
+    <arg name="notes" value="$(arg notes)"/>
+    <arg name="launch_name" value="demo"/>
+    <arg name="record_configs" value="$(arg record_configs)"/>
+    <arg name="record_path_file" value="$(eval 'none' if demo == 'harvest' else '')"/>
   </include>
 
   <group if="$(eval demo == 'harvest')">

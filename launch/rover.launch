@@ -6,7 +6,11 @@
      boll_detector runs the field model (detector_config, default config/boll_detector_field.yaml);
      detector_config:=$(find cotton_rover)/config/boll_detector.yaml runs the shipped fast model,
      model:=PREFIX any darknet model.  backend:=cuda runs it on the Jetson's GPU (an OpenCV built
-     with CUDA; target cuda unless target:=cuda_fp16 is given). -->
+     with CUDA; target cuda unless target:=cuda_fp16 is given).
+     record:=true (default) records the run (launch/include/record.launch, docs/record.md) into
+     runs_dir (default ~/.ros/cotton_rover/runs/<UTC date time>/): the topic set with stereo
+     pairs at 0.5 Hz, record_image_rate (record_images:=full every frame, none no image) and run.yaml with notes:="...",
+     the git revision, the configs below and the taught path. -->
 <launch>
   <arg name="rviz" default="false" doc="start rviz (needs a display)"/>
   <arg name="drive_port" default="/dev/ttyACM0" doc="serial port of the drive controller"/>
@@ -19,9 +23,27 @@
   <arg name="dnn_target" default="" doc="older name of target"/>
   <arg name="backend" default="$(arg dnn_backend)" doc="OpenCV DNN backend for boll_detector (default | opencv | cuda: a Jetson OpenCV with CUDA); empty = the detector_config's"/>
   <arg name="target" default="$(arg dnn_target)" doc="OpenCV DNN target for boll_detector (cpu | cuda | cuda_fp16); empty = cuda with backend:=cuda, else the detector_config's"/>
+  <arg name="record" default="true" doc="record the run (rosbag splits and run.yaml, docs/record.md)"/>
+  <arg name="record_images" default="throttled" doc="images in the record: throttled (stereo pairs at record_image_rate) | full | none"/>
+  <arg name="record_image_rate" default="0.5" doc="stereo pairs per second with record_images:=throttled [Hz] (0.5 Hz: ~10 GB per hour; 2 Hz: ~40 GB)"/>
+  <arg name="notes" default="" doc="operator's notes for the run's run.yaml (field, weather, rows, ...)"/>
+  <arg name="runs_dir" default="" doc="directory of the run directories; empty = ~/.ros/cotton_rover/runs ($ROS_HOME/cotton_rover/runs)"/>
+  <!-- the configs this launch loads, for run.yaml (navigation.yaml names the taught path) -->
+  <arg if="$(arg harvest)" name="record_harvest_configs" value="$(find cotton_rover)/config/navigation.yaml $(arg detector_config) $(find cotton_rover)/config/harvest.yaml"/>
+  <arg unless="$(arg harvest)" name="record_harvest_configs" value=""/>
 
   <include file="$(find cotton_rover)/launch/include/common.launch">
     <arg name="rviz" value="$(arg rviz)"/>
+  </include>
+
+  <include file="$(find cotton_rover)/launch/include/record.launch">
+    <arg name="record" value="$(arg record)"/>
+    <arg name="images" value="$(arg record_images)"/>
+    <arg name="image_rate" value="$(arg record_image_rate)"/>
+    <arg name="notes" value="$(arg notes)"/>
+    <arg name="runs_dir" value="$(arg runs_dir)"/>
+    <arg name="launch_name" value="rover"/>
+    <arg name="configs" value="$(find cotton_rover)/config/drive_bridge.yaml $(find cotton_rover)/config/manipulator_bridge.yaml $(find cotton_rover)/config/wheel_odometry.yaml $(find cotton_rover)/config/localization.yaml $(arg record_harvest_configs)"/>
   </include>
 
   <!-- A bridge that dies is restarted; the controllers' 250 ms watchdogs hold the rover safe

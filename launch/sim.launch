@@ -2,7 +2,9 @@
      hardware:=serial (default): fake_hardware emulates both Arduino controllers byte for byte
      behind pseudo-terminals and the very bridges of the rover talk to them.
      hardware:=topic: field_sim's topic adapter takes the commands and publishes the statuses
-     itself (no serial link; also the only way to run faster than real time). -->
+     itself (no serial link; also the only way to run faster than real time).
+     record:=true records the run as on the rover (launch/include/record.launch, docs/record.md),
+     with the scenario and the simulator's truth topics; default false (CI, the rostests). -->
 <launch>
   <arg name="rviz" default="false" doc="start rviz (needs a display)"/>
   <arg name="scenario" default="paper_field.yaml" doc="file in config/scenarios/"/>
@@ -13,10 +15,33 @@
   <arg name="hardware" default="serial" doc="serial: fake_hardware + bridges over ptys; topic: field_sim's topic adapter"/>
   <arg name="drive_port" default="$(optenv ROS_HOME /tmp)/fake_drive" doc="symlink to the fake drive controller's pty (hardware:=serial)"/>
   <arg name="manipulator_port" default="$(optenv ROS_HOME /tmp)/fake_manipulator" doc="symlink to the fake manipulator controller's pty (hardware:=serial)"/>
+  <arg name="record" default="false" doc="record the run (rosbag splits and run.yaml, docs/record.md)"/>
+  <arg name="record_images" default="throttled" doc="images in the record: throttled (stereo pairs at 2 Hz) | full | none"/>
+  <arg name="notes" default="" doc="notes for the run's run.yaml"/>
+  <arg name="runs_dir" default="" doc="directory of the run directories; empty = $ROS_HOME/cotton_rover/runs"/>
+  <arg name="launch_name" default="sim" doc="run.yaml launch: sim, or the including launch (demo)"/>
+  <arg name="record_configs" default="" doc="more config files for run.yaml, from the including launch (space-separated)"/>
+  <arg name="record_path_file" default="" doc="taught path for run.yaml: empty = navigation.yaml's among the configs, none = no path file"/>
+  <!-- the configs this launch loads, for run.yaml -->
+  <arg if="$(eval hardware == 'serial')" name="record_hardware_configs" value="$(find cotton_rover)/config/fake_hardware.yaml $(find cotton_rover)/config/drive_bridge.yaml $(find cotton_rover)/config/manipulator_bridge.yaml"/>
+  <arg unless="$(eval hardware == 'serial')" name="record_hardware_configs" value="$(find cotton_rover)/config/field_sim.yaml"/>
+  <arg if="$(arg localization)" name="record_localization_config" value="$(find cotton_rover)/config/localization.yaml"/>
+  <arg unless="$(arg localization)" name="record_localization_config" value=""/>
 
   <include file="$(find cotton_rover)/launch/include/common.launch">
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="use_sim_time" value="true"/>
+  </include>
+
+  <include file="$(find cotton_rover)/launch/include/record.launch">
+    <arg name="record" value="$(arg record)"/>
+    <arg name="images" value="$(arg record_images)"/>
+    <arg name="notes" value="$(arg notes)"/>
+    <arg name="runs_dir" value="$(arg runs_dir)"/>
+    <arg name="launch_name" value="$(arg launch_name)"/>
+    <arg name="scenario" value="$(arg scenario)"/>
+    <arg name="path_file" value="$(arg record_path_file)"/>
+    <arg name="configs" value="$(find cotton_rover)/config/scenarios/$(arg scenario) $(arg record_hardware_configs) $(find cotton_rover)/config/wheel_odometry.yaml $(arg record_localization_config) $(arg record_configs)"/>
   </include>
 
   <group if="$(eval hardware == 'serial')">

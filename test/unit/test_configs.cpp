@@ -40,6 +40,30 @@ std::vector<std::string> checkFile(const std::string& file) {
   return errors;
 }
 
+/// config/record.yaml is read by scripts/record_run (Python), not a parameter struct: only its
+/// known keys, every topic a global name, `topics` not empty.
+std::vector<std::string> checkRecordConfig(const std::string& file) {
+  const auto reader = cr::YamlParamReader::fromFile(kConfigDir + file);
+  const std::set<std::string> lists{"topics", "images_throttled", "images_full", "simulator"};
+  const std::set<std::string> scalars{"buffsize_mb", "chunksize_kb", "min_free_space",
+                                      "repeat_latched", "tcpnodelay"};
+  std::vector<std::string> errors;
+  for (const auto& key : reader.keys()) {
+    if (scalars.count(key)) continue;
+    if (!lists.count(key)) {
+      errors.push_back("unknown key " + key);
+      continue;
+    }
+    for (int i = 0; i < reader.listSize(key); ++i) {
+      std::string topic;
+      if (!reader.getString(key + "/" + std::to_string(i), topic) || topic.empty() || topic[0] != '/')
+        errors.push_back(key + "/" + std::to_string(i) + " is not a global topic name");
+    }
+  }
+  if (reader.listSize("topics") == 0) errors.push_back("topics is empty");
+  return errors;
+}
+
 // One entry per shipped top-level config file: which struct it fills.
 const std::map<std::string, std::function<std::vector<std::string>(const std::string&)>>&
 checkers() {
@@ -59,6 +83,7 @@ checkers() {
           {"manipulator_bridge.yaml", checkFile<cotton_rover::hardware::ManipulatorBridgeParams>},
           {"navigation.yaml", checkFile<cotton_rover::control::NavigationConfig>},
           {"path_recorder.yaml", checkFile<cotton_rover::control::PathRecorderConfig>},
+          {"record.yaml", checkRecordConfig},
           {"wheel_odometry.yaml", checkFile<cr::WheelOdometryParams>},
       };
   return table;
