@@ -75,3 +75,5 @@ steering_rate: 5.0                 # pure pursuit update rate (paper: 10 Hz osci
 pose_timeout: 0.5                  # a pose older than this while following stops the rover (FAULT) [s], 0.02..10.0, default 0.5
 goal_tolerance: 0.15               # FINISHED when the closest point is this close to the path end [m], 0.01..5.0, default 0.15
 max_cross_track: 1.5               # cross-track error beyond this stops the rover (FAULT) [m], 0.1..20.0, default 1.5
+pose_smoothing: 0.5                # time constant of the steering pose's complementary filter with the encoders (prediction from the odometer and the measured articulation, pulled to each pose); 0 = off [s], 0..10, default 0
+pose_reset_distance: 0.3           # a pose this far from the smoothed one replaces it [m], 0.01..10, default 0.3

@@ -24,7 +24,8 @@ Navigator::Navigator(const NavigatorParams& params)
     : params_(params),
       pursuit_(params.geometry, params.pursuit, params.speed),
       pid_(params.pid),
-      creep_(params.creep, params.pid) {}
+      creep_(params.creep, params.pid),
+      smoother_(params.geometry, params.pose_smoothing, params.pose_reset_distance) {}
 
 std::vector<std::string> Navigator::setPath(std::shared_ptr<const Path> path) {
   if (!path) return {"no path given"};
@@ -149,7 +150,12 @@ NavigatorOutput Navigator::update(const NavigatorInput& in) {
 
   PursuitInput pin;
   pin.time = in.time;
-  pin.pose = in.pose;
+  if (pose_fresh)
+    pin.pose = smoother_.update(in.time, in.pose, in.odometer, in.articulation);
+  else {
+    smoother_.reset();
+    pin.pose = in.pose;
+  }
   pin.speed = std::isfinite(in.speed) ? in.speed : 0.0;
   pin.articulation = in.articulation;
   double speed_cmd = 0.0;

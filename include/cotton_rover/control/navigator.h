@@ -20,6 +20,7 @@
 #include "cotton_rover/common/params.h"
 #include "cotton_rover/control/field_path.h"
 #include "cotton_rover/control/path.h"
+#include "cotton_rover/control/pose_smoother.h"
 #include "cotton_rover/control/pure_pursuit.h"
 #include "cotton_rover/control/speed_pid.h"
 
@@ -50,6 +51,9 @@ struct NavigatorParams {
   double pose_timeout = 0.5;      ///< pose older than this while following = fault [s]
   double goal_tolerance = 0.15;   ///< finished within this of the path end [m]
   double max_cross_track = 1.5;   ///< farther off the path = fault [m]
+  /// Complementary filter of the steering pose with the encoders (PoseSmoother) [s]; 0 = off.
+  double pose_smoothing = 0.0;
+  double pose_reset_distance = 0.3;  ///< a pose this far from the smoothed one replaces it [m]
 
   template <class V>
   void visit(V& v) {
@@ -67,6 +71,10 @@ struct NavigatorParams {
              "FINISHED when the closest point is this close to the path end");
     v.number("max_cross_track", max_cross_track, 0.1, 20.0, "m",
              "cross-track error beyond this stops the rover (FAULT)");
+    v.number("pose_smoothing", pose_smoothing, 0.0, 10.0, "s",
+             "time constant of the steering pose's complementary filter with the encoders; 0 = off");
+    v.number("pose_reset_distance", pose_reset_distance, 0.01, 10.0, "m",
+             "a pose this far from the smoothed one replaces it");
   }
   std::vector<std::string> validate() const { return common::validateParams(*this); }
 };
@@ -207,6 +215,7 @@ class Navigator {
   PurePursuit pursuit_;
   SpeedPid pid_;
   Creep creep_;
+  PoseSmoother smoother_;
   NavState state_ = NavState::kIdle;
   std::string message_;
   double max_speed_ = 0.0;
