@@ -428,9 +428,9 @@ int runPrelim(const std::string& scenario, const std::string& config,
   const std::vector<Knobs> knobs = {{10, 3, 1.5}, {3, 3, 1.5}, {1, 3, 1.5},
                                     {3, 1, 1.5},  {3, 3, 0},   {10, 1, 0}};
   const std::vector<std::pair<std::string, std::vector<std::string>>> variants = {
-      {"paper's controller (no prediction, constant 0.4 m/s)",
+      {"paper's controller (no prediction, no pose smoothing, constant 0.4 m/s)",
        {"pursuit/prediction_time=0", "speed/articulation_rate_limit=false",
-        "speed/turn_speed=0.4"}},
+        "speed/turn_speed=0.4", "pose_smoothing=0"}},
       {"navigation.yaml as shipped (rate-aware speed profile), only rate, L and K changed", {}},
   };
   std::ofstream jo;
