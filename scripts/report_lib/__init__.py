@@ -1,0 +1,1 @@
+"""scripts/report: the run report (see docs/report.md)."""
