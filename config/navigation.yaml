@@ -77,3 +77,4 @@ goal_tolerance: 0.15               # FINISHED when the closest point is this clo
 max_cross_track: 1.5               # cross-track error beyond this stops the rover (FAULT) [m], 0.1..20.0, default 1.5
 pose_smoothing: 0.5                # time constant of the steering pose's complementary filter with the encoders (prediction from the odometer and the measured articulation, pulled to each pose); 0 = off [s], 0..10, default 0
 pose_reset_distance: 0.3           # a pose this far from the smoothed one replaces it [m], 0.01..10, default 0.3
+steer_while_creeping: true         # forward creeps steer by pure pursuit, as following does; false = hold the last articulation command (drives every creep along the same arc) [bool], default true

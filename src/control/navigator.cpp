@@ -203,6 +203,16 @@ NavigatorOutput Navigator::update(const NavigatorInput& in) {
     }
     speed_cmd = creep_.update(in.odometer, in.speed, in.time);
     creep_swash = creep_.swashplate();
+    // A forward creep steers as following does (at the steering rate); holding the articulation
+    // of the last follow would drive every creep of a harvest along the same arc off the row.
+    if (params_.steer_while_creeping && creep_distance_ > 0.0 && pose_fresh &&
+        in.time - last_steer_time_ >= 1.0 / params_.steering_rate - 1e-9) {
+      const PursuitResult r = pursuit_.update(pin, max_speed_);
+      if (r.valid) {
+        last_steer_time_ = in.time;
+        out.steering_updated = true;
+      }
+    }
     if (creep_max_speed_ > 0.0 && std::fabs(speed_cmd) > creep_max_speed_) {
       // Scale the creep's own drive command down to the requested speed limit.
       creep_swash *= std::fabs(deadbandCompensate(creep_max_speed_ / params_.pid.full_speed,

@@ -212,6 +212,34 @@ TEST(Navigator, PauseHoldsResumeContinuesCreepAligns) {
   EXPECT_GT(h.out.status.progress, paused_at + 0.5);
 }
 
+// Stop-and-creep harvesting: paused with a large articulation held (the rover was correcting an
+// offset), a series of forward creeps must steer back to the row, not drive the held arc.
+TEST(Navigator, ForwardCreepsSteerBackToTheRow) {
+  for (bool steer : {true, false}) {
+    cc::NavigatorParams p;
+    p.steer_while_creeping = steer;
+    Harness h(p);
+    ASSERT_TRUE(h.nav->setPath(paperField(h.params)).empty());
+    h.nav->follow();
+    for (int i = 0; i < 60; ++i) h.step();  // 3 s on row 0
+    ASSERT_TRUE(h.nav->pause());
+    for (int i = 0; i < 40; ++i) h.step();
+    h.plant.pose.y += 0.15;   // the rover stands 15 cm left of the row...
+    h.plant.gamma = 0.3;      // ...with the front half turned further left
+    for (int k = 0; k < 12; ++k) {  // twelve 0.25 m creeps, as between bolls
+      ASSERT_TRUE(h.nav->creep(0.25));
+      int n = 0;
+      while (h.nav->state() == cc::NavState::kCreeping && n++ < 1200) h.step();
+      ASSERT_EQ(h.nav->state(), cc::NavState::kCreepDone) << h.nav->message();
+    }
+    const double off = std::fabs(h.out.status.cross_track_error);
+    if (steer)
+      EXPECT_LT(off, 0.08) << "creeps that steer come back towards the row";
+    else
+      EXPECT_GT(off, 0.2) << "holding the articulation drives the arc further off the row";
+  }
+}
+
 TEST(Navigator, RefusesCommandsThatMakeNoSense) {
   Harness h;
   EXPECT_FALSE(h.nav->follow());  // no path

@@ -54,6 +54,7 @@ struct NavigatorParams {
   /// Complementary filter of the steering pose with the encoders (PoseSmoother) [s]; 0 = off.
   double pose_smoothing = 0.0;
   double pose_reset_distance = 0.3;  ///< a pose this far from the smoothed one replaces it [m]
+  bool steer_while_creeping = true;  ///< forward creeps run pure pursuit (false: hold the articulation)
 
   template <class V>
   void visit(V& v) {
@@ -75,6 +76,8 @@ struct NavigatorParams {
              "time constant of the steering pose's complementary filter with the encoders; 0 = off");
     v.number("pose_reset_distance", pose_reset_distance, 0.01, 10.0, "m",
              "a pose this far from the smoothed one replaces it");
+    v.flag("steer_while_creeping", steer_while_creeping,
+           "forward creeps steer by pure pursuit; false = hold the last articulation command");
   }
   std::vector<std::string> validate() const { return common::validateParams(*this); }
 };
