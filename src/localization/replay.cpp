@@ -82,6 +82,8 @@ void Replayer::push(double stamp, Item item) {
 
 void Replayer::flush() { processUpTo(1e300); }
 
+void Replayer::processUntil(double now) { processUpTo(now - window_); }
+
 void Replayer::processUpTo(double stamp) {
   while (!queue_.empty() && queue_.begin()->first <= stamp) {
     process(queue_.begin()->second);
@@ -91,21 +93,23 @@ void Replayer::processUpTo(double stamp) {
 
 void Replayer::process(const Item& item) {
   double stamp = 0.0;
+  FilterOutcome outcome;
   switch (item.kind) {
     case 0:
     case 1:
-      filter_.addImu(item.kind, item.imu);
+      outcome = filter_.addImu(item.kind, item.imu);
       stamp = item.imu.stamp;
       break;
     case 2:
-      filter_.addOdometry(item.odom);
+      outcome = filter_.addOdometry(item.odom);
       stamp = item.odom.stamp;
       break;
     default:
-      filter_.addFix(item.fix);
+      outcome = filter_.addFix(item.fix);
       stamp = item.fix.stamp;
       break;
   }
+  if (observer_) observer_(item.kind, outcome, item.kind == 3 ? &item.fix : nullptr);
   if (!std::isfinite(stamp)) return;
   if (filter_.local().initialized() && std::isfinite(filter_.local().state().sum()))
     local_.push_back({filter_.local().time(), filter_.local().state()});

@@ -264,54 +264,19 @@ class LocalizationNode {
   }
 
   void publishGpsOdometry(const loc::FixSample& fix) {
-    const Eigen::Vector3d& p = filter_.lastGpsPosition();
-    if (!std::isfinite(p.sum())) return;
     nav_msgs::Odometry m;
-    m.header.stamp = conv::toRosTime(fix.stamp);
-    m.header.frame_id = params_.map_frame;
-    m.child_frame_id = params_.base_link_frame;
-    m.pose.pose.position.x = p.x();
-    m.pose.pose.position.y = p.y();
-    m.pose.pose.position.z = p.z();
-    m.pose.pose.orientation.w = 1.0;
-    const Eigen::Matrix3d R = filter_.navsat().worldFromEnu().linear();
-    const Eigen::Matrix3d cov = R * fix.covariance * R.transpose();
-    for (int i = 0; i < 36; ++i) m.pose.covariance[i] = 0.0;
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) m.pose.covariance[6 * i + j] = cov(i, j);
-    for (int i = 3; i < 6; ++i) m.pose.covariance[7 * i] = 1e6;  // orientation: not measured
-    if (!std::isfinite(cov.sum())) return;
-    gps_odom_pub_.publish(m);
+    if (conv::toGpsOdometryMsg(filter_, fix, params_.map_frame, params_.base_link_frame, m))
+      gps_odom_pub_.publish(m);
   }
 
   void publishParameters() {
     if (!started_) return;
-    const loc::ParameterFilter& pf = filter_.parameters();
-    const loc::ParamVector& w = pf.estimate();
-    const loc::ParamMatrix& P = pf.covariance();
-    if (!std::isfinite(w.sum()) || !std::isfinite(P.diagonal().sum())) {
+    cotton_rover::ModelParameters m;
+    if (!conv::toModelParametersMsg(filter_.parameters(), ros::Time::now().toSec(),
+                                    params_.base_link_frame, m)) {
       ROS_ERROR_THROTTLE(kWarnInterval, "localization: parameter estimate not finite");
       return;
     }
-    cotton_rover::ModelParameters m;
-    m.header.stamp = ros::Time::now();
-    m.header.frame_id = params_.base_link_frame;
-    m.enabled = pf.enabled();
-    m.odometry_scale = w(loc::kOdomScale);
-    m.odometry_scale_variance = P(loc::kOdomScale, loc::kOdomScale);
-    m.slip_lateral = w(loc::kSlipLateral);
-    m.slip_lateral_variance = P(loc::kSlipLateral, loc::kSlipLateral);
-    m.gyro_bias_imu1.x = w(loc::kBias0X);
-    m.gyro_bias_imu1.y = w(loc::kBias0Y);
-    m.gyro_bias_imu1.z = w(loc::kBias0Z);
-    m.gyro_bias_imu2.x = w(loc::kBias1X);
-    m.gyro_bias_imu2.y = w(loc::kBias1Y);
-    m.gyro_bias_imu2.z = w(loc::kBias1Z);
-    for (int i = 0; i < 3; ++i) {
-      m.gyro_bias_variance_imu1[i] = P(loc::kBias0X + i, loc::kBias0X + i);
-      m.gyro_bias_variance_imu2[i] = P(loc::kBias1X + i, loc::kBias1X + i);
-    }
-    m.updates = static_cast<uint32_t>(pf.updates());
     params_pub_.publish(m);
   }
 

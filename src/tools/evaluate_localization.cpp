@@ -10,7 +10,6 @@
 #include <string>
 #include <vector>
 
-#include "cotton_rover/common/yaml_param_reader.h"
 #include "cotton_rover/localization/bag_replay.h"
 
 using namespace cotton_rover::localization;
@@ -23,8 +22,7 @@ int usage(const std::string& error) {
                "         [--odom TOPIC] [--gps TOPIC] [--static-tf \"parent child x y z roll "
                "pitch yaw\"]...\n"
                "         [--json OUT] [--csv-dir DIR]\n"
-               "  --config defaults to config/localization.yaml; --imu/--odom/--gps override its\n"
-               "  topics (and enable those sensors); --static-tf gives sensor mounts.\n";
+            << localizationOptionsHelp();
   return 2;
 }
 
@@ -33,68 +31,38 @@ double cpuSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string bag, config = "config/localization.yaml", json, csv_dir, odom, gps;
-  std::vector<std::string> imus, tfs;
+  std::string bag, json, csv_dir, error;
+  LocalizationOptions options;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
+    const int ours = parseLocalizationOption(argc, argv, i, options, error);
+    if (ours < 0) return usage(error);
+    if (ours > 0) continue;
     auto value = [&](std::string& out) {
       if (i + 1 >= argc) return false;
       out = argv[++i];
       return true;
     };
-    std::string v;
     bool ok = true;
     if (a == "--bag") ok = value(bag);
-    else if (a == "--config") ok = value(config);
     else if (a == "--json") ok = value(json);
     else if (a == "--csv-dir") ok = value(csv_dir);
-    else if (a == "--odom") ok = value(odom);
-    else if (a == "--gps") ok = value(gps);
-    else if (a == "--imu") { ok = value(v); imus.push_back(v); }
-    else if (a == "--static-tf") { ok = value(v); tfs.push_back(v); }
     else if (a == "-h" || a == "--help") return usage("");
     else return usage("unknown argument " + a);
     if (!ok) return usage(a + " needs a value");
   }
   if (bag.empty()) return usage("--bag is required");
-  if (imus.size() > 2) return usage("at most two --imu topics");
 
   LocalizationParams params;
-  try {
-    const auto reader = cotton_rover::common::YamlParamReader::fromFile(config);
-    const auto errors = cotton_rover::common::loadParams(reader, params);
-    if (!errors.empty()) {
-      std::cerr << "evaluate localization: bad config " << config << ":\n"
-                << cotton_rover::common::joinErrors(errors) << "\n";
-      return 1;
-    }
-  } catch (const std::exception& e) {
-    std::cerr << "evaluate localization: " << e.what() << "\n";
+  std::vector<StaticTf> static_tfs;
+  const int loaded = loadLocalizationOptions(options, params, static_tfs, error);
+  if (loaded == 2) return usage(error);
+  if (loaded != 0) {
+    std::cerr << "evaluate localization: " << error << "\n";
     return 1;
-  }
-  if (!imus.empty()) {
-    params.imu0.enabled = true;
-    params.imu0.topic = imus[0];
-    params.imu1.enabled = imus.size() > 1;
-    if (imus.size() > 1) params.imu1.topic = imus[1];
-  }
-  if (!odom.empty()) {
-    params.odom0.enabled = true;
-    params.odom0.topic = odom;
-  }
-  if (!gps.empty()) {
-    params.gps0.enabled = true;
-    params.gps0.topic = gps;
   }
 
   Replayer replayer(params);
-  std::vector<StaticTf> static_tfs;
-  for (const auto& text : tfs) {
-    StaticTf tf;
-    std::string error;
-    if (!parseStaticTf(text, tf, &error)) return usage(error);
-    static_tfs.push_back(tf);
-  }
   for (const auto& frame : applyStaticTfs(static_tfs, replayer.filter()))
     std::cerr << "mount of " << frame << " from --static-tf\n";
 

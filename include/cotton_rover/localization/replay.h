@@ -4,6 +4,7 @@
 /// queue does), run through a DualFilter; trajectories recorded and written as CSV, a summary
 /// as JSON.  The rosbag side is in bag_replay.h.
 
+#include <functional>
 #include <map>
 #include <string>
 #include <utility>
@@ -33,6 +34,14 @@ class Replayer {
   void addFix(const FixSample& fix);
   /// Process everything still queued (call at the end).
   void flush();
+  /// Process what is older than `now` - reorder_window, as the node's output timer does when
+  /// sensors go quiet (replay_bag calls it at each emulated output tick).
+  void processUntil(double now);
+
+  /// Called after each sample went to the filter (in processing order): kind 0, 1 IMU index,
+  /// 2 odometry, 3 fix; the fix itself for kind 3 (replay_bag writes /odometry/gps from it).
+  using Observer = std::function<void(int kind, const FilterOutcome& outcome, const FixSample* fix)>;
+  void setObserver(Observer observer) { observer_ = std::move(observer); }
 
   long messages() const { return messages_; }
   const std::vector<TrajectoryPoint>& localTrajectory() const { return local_; }
@@ -62,6 +71,7 @@ class Replayer {
   long messages_ = 0;
   std::vector<TrajectoryPoint> local_, global_;
   std::vector<std::pair<double, ParamVector>> parameters_;
+  Observer observer_;
 };
 
 }  // namespace localization

@@ -1,7 +1,8 @@
 #pragma once
 /// @file ros_conversions.h
 /// ROS message <-> localisation core conversions, header-only, for the localization node and
-/// the offline replay tool (the core .cpp files stay ROS-free).
+/// the offline tools (evaluate_localization, replay_bag); the core .cpp files stay ROS-free.
+/// Users need the package's generated messages (ModelParameters).
 
 #include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/Odometry.h>
@@ -13,6 +14,8 @@
 #include <cmath>
 #include <string>
 
+#include "cotton_rover/ModelParameters.h"
+#include "cotton_rover/localization/dual_filter.h"
 #include "cotton_rover/localization/ekf.h"
 #include "cotton_rover/localization/sensors.h"
 
@@ -159,6 +162,58 @@ inline bool toNavSatFixMsg(const Eigen::Vector3d& lat_lon_alt, const Ekf& filter
       enu_R_world * filter.covariance().block<3, 3>(kX, kX) * enu_R_world.transpose();
   for (int i = 0; i < 9; ++i) msg.position_covariance[i] = cov(i / 3, i % 3);
   msg.position_covariance_type = sensor_msgs::NavSatFix::COVARIANCE_TYPE_KNOWN;
+  return true;
+}
+
+/// /odometry/gps of a fix the global filter has just fused: the base_link position of the fix
+/// in `map_frame` (lever arm removed, filter.lastGpsPosition()) with the fix covariance rotated
+/// into the map frame; orientation not measured.  False when not finite: do not publish then.
+inline bool toGpsOdometryMsg(const DualFilter& filter, const FixSample& fix,
+                             const std::string& map_frame, const std::string& child_frame,
+                             nav_msgs::Odometry& msg) {
+  const Eigen::Vector3d& p = filter.lastGpsPosition();
+  const Eigen::Matrix3d R = filter.navsat().worldFromEnu().linear();
+  const Eigen::Matrix3d cov = R * fix.covariance * R.transpose();
+  if (!std::isfinite(p.sum()) || !std::isfinite(cov.sum())) return false;
+  msg.header.stamp = toRosTime(fix.stamp);
+  msg.header.frame_id = map_frame;
+  msg.child_frame_id = child_frame;
+  msg.pose.pose.position.x = p.x();
+  msg.pose.pose.position.y = p.y();
+  msg.pose.pose.position.z = p.z();
+  msg.pose.pose.orientation.w = 1.0;
+  for (int i = 0; i < 36; ++i) msg.pose.covariance[i] = 0.0;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) msg.pose.covariance[6 * i + j] = cov(i, j);
+  for (int i = 3; i < 6; ++i) msg.pose.covariance[7 * i] = 1e6;  // orientation: not measured
+  return true;
+}
+
+/// localization/model_parameters of the parameter filter, stamped `stamp`; false when the
+/// estimate or its variances are not finite.
+inline bool toModelParametersMsg(const ParameterFilter& pf, double stamp,
+                                 const std::string& frame, cotton_rover::ModelParameters& m) {
+  const ParamVector& w = pf.estimate();
+  const ParamMatrix& P = pf.covariance();
+  if (!std::isfinite(w.sum()) || !std::isfinite(P.diagonal().sum())) return false;
+  m.header.stamp = toRosTime(stamp);
+  m.header.frame_id = frame;
+  m.enabled = pf.enabled();
+  m.odometry_scale = w(kOdomScale);
+  m.odometry_scale_variance = P(kOdomScale, kOdomScale);
+  m.slip_lateral = w(kSlipLateral);
+  m.slip_lateral_variance = P(kSlipLateral, kSlipLateral);
+  m.gyro_bias_imu1.x = w(kBias0X);
+  m.gyro_bias_imu1.y = w(kBias0Y);
+  m.gyro_bias_imu1.z = w(kBias0Z);
+  m.gyro_bias_imu2.x = w(kBias1X);
+  m.gyro_bias_imu2.y = w(kBias1Y);
+  m.gyro_bias_imu2.z = w(kBias1Z);
+  for (int i = 0; i < 3; ++i) {
+    m.gyro_bias_variance_imu1[i] = P(kBias0X + i, kBias0X + i);
+    m.gyro_bias_variance_imu2[i] = P(kBias1X + i, kBias1X + i);
+  }
+  m.updates = static_cast<uint32_t>(pf.updates());
   return true;
 }
 
