@@ -248,6 +248,21 @@ target_link_libraries(render_dataset ${PROJECT_NAME}_config ${PROJECT_NAME}_sim)
 add_executable(evaluate_localization src/tools/evaluate_localization.cpp)
 target_link_libraries(evaluate_localization ${PROJECT_NAME}_localization ${PROJECT_NAME}_config
   ${catkin_LIBRARIES})
+add_dependencies(evaluate_localization ${PROJECT_NAME}_generate_messages_cpp)
+
+# scripts/replay: the cores over a recorded bag, lock-step, outputs into a new bag (docs/replay.md)
+add_library(${PROJECT_NAME}_replay STATIC
+  src/tools/replay_localization.cpp
+  src/tools/replay_perception.cpp
+  src/tools/replay_run.cpp
+)
+target_link_libraries(${PROJECT_NAME}_replay ${PROJECT_NAME}_localization
+  ${PROJECT_NAME}_perception ${PROJECT_NAME}_config ${catkin_LIBRARIES})
+target_compile_definitions(${PROJECT_NAME}_replay PRIVATE
+  COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(${PROJECT_NAME}_replay ${PROJECT_NAME}_generate_messages_cpp)
+add_executable(replay_bag src/tools/replay_bag.cpp)
+target_link_libraries(replay_bag ${PROJECT_NAME}_replay)
 
 # benchmark localization: the dual EKF in the simulated paper field against ground truth
 add_executable(benchmark_localization src/tools/benchmark_localization.cpp)
@@ -318,7 +333,7 @@ install(TARGETS ${PROJECT_NAME}_common ${PROJECT_NAME}_config ${PROJECT_NAME}_co
                 ${PROJECT_NAME}_demo ${PROJECT_NAME}_eval ${PROJECT_NAME}_firmware_logic ${PROJECT_NAME}_hardware
                 ${PROJECT_NAME}_hardware_sim ${PROJECT_NAME}_localization
                 ${PROJECT_NAME}_localization_sim ${PROJECT_NAME}_perception ${PROJECT_NAME}_protocol
-                ${PROJECT_NAME}_sim ${PROJECT_NAME}_task
+                ${PROJECT_NAME}_replay ${PROJECT_NAME}_sim ${PROJECT_NAME}_task
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
@@ -327,7 +342,7 @@ install(TARGETS benchmark_detection benchmark_localization benchmark_sim boll_de
                 demo_harvest demo_navigation drive_bridge evaluate_detection evaluate_harvest
                 evaluate_localization evaluate_navigation fake_hardware field_sim harvest
                 localization manipulator_bridge navigation path_recorder render_dataset
-                wheel_odometry
+                replay_bag wheel_odometry
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 install(DIRECTORY include/${PROJECT_NAME}/
@@ -429,6 +444,16 @@ if(CATKIN_ENABLE_TESTING)
     ${PROJECT_NAME}_config ${catkin_LIBRARIES} GTest::gtest_main)
   target_compile_definitions(test_localization_jackal PRIVATE
     COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(test_localization_jackal ${PROJECT_NAME}_generate_messages_cpp)
+
+  # scripts/replay: Jackal final pose = evaluate localization's, byte-identical output bags,
+  # perception over a rendered stereo bag, a truncated bag's error.
+  catkin_add_gtest(test_replay
+    test/unit/test_replay.cpp
+  )
+  target_link_libraries(test_replay ${PROJECT_NAME}_replay ${PROJECT_NAME}_sim GTest::gtest_main)
+  target_compile_definitions(test_replay PRIVATE COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(test_replay ${PROJECT_NAME}_generate_messages_cpp)
 
   catkin_add_gtest(test_localization_sim
     test/unit/test_localization_sim.cpp

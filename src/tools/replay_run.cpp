@@ -1,0 +1,340 @@
+// replay_bag's run: arguments, input bags, the chosen stack, the report.
+#include "replay_run.h"
+
+#include <dirent.h>
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <iomanip>
+#include <memory>
+#include <set>
+
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+
+#include "cotton_rover/common/yaml_param_reader.h"
+#include "replay_localization.h"
+#include "replay_perception.h"
+
+#ifndef COTTON_ROVER_SOURCE_DIR
+#error "COTTON_ROVER_SOURCE_DIR must point at the repository"
+#endif
+
+namespace cotton_rover {
+namespace replay {
+
+namespace {
+
+const char* const kProgram = "replay";
+
+bool isDirectory(const std::string& path) {
+  struct stat st;
+  return ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+bool exists(const std::string& path) {
+  struct stat st;
+  return ::stat(path.c_str(), &st) == 0;
+}
+
+std::string realPath(const std::string& path) {
+  char* p = ::realpath(path.c_str(), nullptr);
+  if (!p) return path;
+  const std::string r = p;
+  std::free(p);
+  return r;
+}
+
+/// A relative path that does not exist here is taken from the repository (the defaults).
+std::string userPath(const std::string& path) {
+  if (path.empty() || path.front() == '/' || exists(path)) return path;
+  const std::string in_repo = std::string(COTTON_ROVER_SOURCE_DIR) + "/" + path;
+  return exists(in_repo) ? in_repo : path;
+}
+
+int usage(std::ostream& err, const std::string& error) {
+  if (!error.empty()) err << kProgram << ": " << error << "\n";
+  err << "usage: scripts/replay BAG|RUN_DIR [BAG...] --out NEW.bag [--stack localization|perception|harvest]\n"
+         "  several BAGs: the splits of one run, read together in stamp order; a run directory:\n"
+         "  its run_N.bag splits.\n"
+         "  --stack localization (default): the dual EKF over the IMUs, wheel odometry and GPS;\n"
+      << localization::localizationOptionsHelp()
+      << "  sensor mounts also come from the bag's /tf_static (--static-tf first).\n"
+         "  --stack perception: the boll detector over the stereo pairs; --config FILE (default\n"
+         "  config/boll_detector.yaml), --left/--right TOPIC (default /camera/{left,right}/image_raw,\n"
+         "  else image_throttled); camera transforms from the bag's /tf and /tf_static.\n"
+         "  --stack harvest: not implemented yet.\n";
+  return 2;
+}
+
+std::string joined(const std::vector<std::string>& files) {
+  std::string s;
+  for (const auto& f : files) s += (s.empty() ? "" : ", ") + f;
+  return s;
+}
+
+void printPose(std::ostream& out, const std::string& topic, bool have,
+               const nav_msgs::Odometry& m) {
+  out << "final " << topic << ": ";
+  if (!have) {
+    out << "none\n";
+    return;
+  }
+  out << std::fixed << std::setprecision(6) << "x " << m.pose.pose.position.x << " y "
+      << m.pose.pose.position.y << " yaw " << yawOf(m.pose.pose.orientation) << " (stamp "
+      << std::setprecision(3) << m.header.stamp.toSec() << ")\n";
+  out.unsetf(std::ios::floatfield);
+}
+
+}  // namespace
+
+bool expandBagArguments(const std::vector<std::string>& args, std::vector<std::string>& bags,
+                        std::string& error, std::ostream& warn) {
+  for (const auto& a : args) {
+    if (!isDirectory(a)) {
+      if (!exists(a)) {
+        error = "no such bag: " + a;
+        return false;
+      }
+      bags.push_back(a);
+      continue;
+    }
+    std::vector<std::pair<long, std::string>> splits;
+    DIR* dir = ::opendir(a.c_str());
+    if (!dir) {
+      error = "cannot list the run directory " + a;
+      return false;
+    }
+    while (const dirent* e = ::readdir(dir)) {
+      const std::string name = e->d_name;
+      long n = -1;
+      char tail[16] = {0};
+      if (std::sscanf(name.c_str(), "run_%ld.bag%15s", &n, tail) >= 1 && n >= 0) {
+        if (std::string(tail).empty()) splits.emplace_back(n, a + "/" + name);
+        else if (std::string(tail) == ".active")
+          warn << kProgram << ": warning: skipping the unfinished split " << a << "/" << name
+               << " (rosbag reindex it first)\n";
+      }
+    }
+    ::closedir(dir);
+    if (splits.empty()) {
+      error = "no run_N.bag split in the run directory " + a;
+      return false;
+    }
+    std::sort(splits.begin(), splits.end());
+    for (const auto& s : splits) bags.push_back(s.second);
+  }
+  return true;
+}
+
+int runReplay(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  std::vector<std::string> inputs;
+  std::string output, stack = "localization", left, right, error;
+  localization::LocalizationOptions loc_options;
+  bool config_given = false;
+  std::vector<std::string> argv_storage(args);
+  std::vector<char*> argv{nullptr};
+  for (auto& a : argv_storage) argv.push_back(&a[0]);
+  const int argc = static_cast<int>(argv.size());
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--config") config_given = true;
+    const int ours = localization::parseLocalizationOption(argc, argv.data(), i, loc_options, error);
+    if (ours < 0) return usage(err, error);
+    if (ours > 0) continue;
+    auto value = [&](std::string& v) {
+      if (i + 1 >= argc) return false;
+      v = argv[++i];
+      return true;
+    };
+    bool ok = true;
+    if (a == "--out") ok = value(output);
+    else if (a == "--stack") ok = value(stack);
+    else if (a == "--left") ok = value(left);
+    else if (a == "--right") ok = value(right);
+    else if (a == "-h" || a == "--help") return usage(err, "");
+    else if (!a.empty() && a[0] == '-') return usage(err, "unknown argument " + a);
+    else inputs.push_back(a);
+    if (!ok) return usage(err, a + " needs a value");
+  }
+  if (inputs.empty()) return usage(err, "no input bag");
+  if (output.empty()) return usage(err, "--out NEW.bag is required");
+  if (stack == "harvest") {
+    err << kProgram << ": --stack harvest is not implemented yet (use localization or perception)\n";
+    return 2;
+  }
+  if (stack != "localization" && stack != "perception")
+    return usage(err, "unknown stack " + stack + " (localization, perception or harvest)");
+
+  std::vector<std::string> files;
+  if (!expandBagArguments(inputs, files, error, err)) {
+    err << kProgram << ": " << error << "\n";
+    return 2;
+  }
+  for (const auto& f : files) {
+    if (exists(output) && realPath(f) == realPath(output)) {
+      err << kProgram << ": --out " << output << " is an input bag\n";
+      return 2;
+    }
+  }
+
+  // Open every input, naming the file that fails.
+  std::vector<std::unique_ptr<rosbag::Bag>> bags;
+  std::set<std::string> topics;
+  for (const auto& f : files) {
+    try {
+      bags.push_back(std::make_unique<rosbag::Bag>(f, rosbag::bagmode::Read));
+      rosbag::View all(*bags.back());
+      for (const rosbag::ConnectionInfo* c : all.getConnections()) topics.insert(c->topic);
+    } catch (const std::exception& e) {  // rosbag::BagException and its kinds
+      err << kProgram << ": cannot read " << f << ": " << e.what() << "\n";
+      return 2;
+    }
+  }
+  const std::string sources = joined(files);
+  auto viewOf = [&](const std::vector<std::string>& wanted) {
+    auto v = std::make_unique<rosbag::View>();
+    for (auto& b : bags) v->addQuery(*b, rosbag::TopicQuery(wanted));
+    return v;
+  };
+
+  // The stack.
+  localization::LocalizationParams loc_params;
+  std::vector<localization::StaticTf> static_tfs;
+  perception::BollDetectorConfig det_config;
+  StereoTopics stereo;
+  if (stack == "localization") {
+    loc_options.config = userPath(loc_options.config);
+    const int loaded = localization::loadLocalizationOptions(loc_options, loc_params, static_tfs, error);
+    if (loaded == 2) return usage(err, error);
+    if (loaded != 0) {
+      err << kProgram << ": " << error << "\n";
+      return 1;
+    }
+    int present = 0;
+    for (const auto& t : localization::topicList(localization::topicsFromParams(loc_params))) {
+      if (topics.count(t)) ++present;
+      else err << kProgram << ": warning: no " << t << " in " << sources << "\n";
+    }
+    if (present == 0) {
+      err << kProgram << ": none of the configured sensor topics is in " << sources
+          << " (see --imu/--odom/--gps)\n";
+      return 2;
+    }
+  } else {
+    const std::string config = userPath(config_given ? loc_options.config : "config/boll_detector.yaml");
+    try {
+      const auto reader = common::YamlParamReader::fromFile(config);
+      const auto errors = common::loadParams(reader, det_config);
+      if (!errors.empty()) {
+        err << kProgram << ": bad config " << config << ":\n" << common::joinErrors(errors) << "\n";
+        return 1;
+      }
+    } catch (const std::exception& e) {
+      err << kProgram << ": " << e.what() << "\n";
+      return 1;
+    }
+    det_config.resolvePaths(COTTON_ROVER_SOURCE_DIR);
+    if (!chooseStereoTopics(topics, left, right, stereo, error)) {
+      err << kProgram << ": " << sources << ": " << error << "\n";
+      return 2;
+    }
+  }
+
+  std::unique_ptr<OutputBag> out_bag;
+  try {
+    out_bag = std::make_unique<OutputBag>(output);
+  } catch (const rosbag::BagException& e) {
+    err << kProgram << ": cannot write " << output << ": " << e.what() << "\n";
+    return 1;
+  }
+
+  const auto t0 = std::chrono::steady_clock::now();
+  long read = 0;
+  std::unique_ptr<LocalizationStack> loc_stack;
+  std::unique_ptr<PerceptionStack> per_stack;
+  try {
+    if (stack == "localization") {
+      loc_stack = std::make_unique<LocalizationStack>(loc_params, *out_bag);
+      if (topics.count("/tf_static")) {  // mounts: --static-tf first, then the bag's
+        auto view = viewOf({"/tf_static"});
+        for (const auto& tf : localization::staticTfsOf(*view)) static_tfs.push_back(tf);
+        read += static_cast<long>(view->size());
+      }
+      for (const auto& frame : loc_stack->setMounts(static_tfs))
+        err << kProgram << ": mount of " << frame << " from --static-tf / /tf_static\n";
+      auto view = viewOf(localization::topicList(loc_stack->topics()));
+      for (const rosbag::MessageInstance& m : *view) {
+        ++read;
+        loc_stack->add(m);
+      }
+      loc_stack->finish();
+    } else {
+      try {
+        per_stack = std::make_unique<PerceptionStack>(det_config, stereo, *out_bag);
+      } catch (const std::exception& e) {
+        err << kProgram << ": cannot load the detector: " << e.what() << "\n";
+        out_bag->close();
+        std::remove(output.c_str());
+        return 1;
+      }
+      {
+        auto view = viewOf({"/tf", "/tf_static", stereo.left_info, stereo.right_info});
+        for (const rosbag::MessageInstance& m : *view) {
+          ++read;
+          if (!per_stack->addTf(m)) per_stack->addInfo(m);
+        }
+      }
+      auto view = viewOf({stereo.left, stereo.right});
+      for (const rosbag::MessageInstance& m : *view) {
+        ++read;
+        per_stack->addImage(m);
+      }
+    }
+    out_bag->close();
+  } catch (const std::exception& e) {  // rosbag::BagException and its kinds
+    err << kProgram << ": error reading " << sources << ": " << e.what() << "\n";
+    out_bag.reset();
+    std::remove(output.c_str());
+    return 2;
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  out << "replay: stack " << stack << " over " << files.size() << " bag(s): " << sources << "\n";
+  out << "messages read: " << read << ", written: " << out_bag->written() << " to " << output
+      << "\n";
+  for (const auto& kv : out_bag->counts()) out << "  " << kv.first << ": " << kv.second << "\n";
+  out << "wall time: " << std::setprecision(4) << seconds << " s, "
+      << std::setprecision(6) << (seconds > 0.0 ? read / seconds : 0.0) << " messages/s\n";
+  if (loc_stack) {
+    const auto& f = loc_stack->replayer().filter();
+    const char* names[localization::kSensorCount] = {"imu0", "imu1", "odom0", "gps0"};
+    for (int i = 0; i < localization::kSensorCount; ++i) {
+      const auto& m = f.monitor(static_cast<localization::SensorId>(i));
+      if (m.accepted() + m.rejected() == 0) continue;
+      out << "  " << names[i] << ": " << m.accepted() << " accepted, " << m.rejected()
+          << " rejected\n";
+    }
+    nav_msgs::Odometry odom;
+    const bool have_global = loc_stack->finalGlobal(odom);
+    printPose(out, "/odometry/global", have_global, odom);
+    const bool have_local = loc_stack->finalLocal(odom);
+    printPose(out, "/odometry/local", have_local, odom);
+  }
+  if (per_stack) {
+    out << "stereo pairs (" << stereo.left << ", " << stereo.right << "): "
+        << per_stack->frames() << " processed, " << per_stack->rejected() << " rejected, "
+        << per_stack->unpaired() << " unpaired; " << per_stack->detections() << " detections\n";
+    if (!per_stack->lastProblem().empty())
+      out << "  last rejection: " << per_stack->lastProblem() << "\n";
+    out << "final /odometry/global: none (stack perception)\nfinal /odometry/local: none (stack perception)\n";
+  }
+  return 0;
+}
+
+}  // namespace replay
+}  // namespace cotton_rover
