@@ -8,7 +8,9 @@
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Imu.h>
 #include <tf2_msgs/TFMessage.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -113,6 +115,38 @@ TEST(Replay, JackalFinalPoseEqualsEvaluateLocalizationAndRunsAreByteIdentical) {
   EXPECT_TRUE(bytes_a == bytes_b) << "two runs, two different files";
   std::remove(a.c_str());
   std::remove(b.c_str());
+}
+
+TEST(Replay, SplitsOfARunGiveTheSameBagAsTheWholeBag) {
+  // The Jackal bag cut into two splits at 80 s, in a run directory with an unfinished third.
+  const std::string dir = tempPath("run");
+  ASSERT_EQ(::mkdir(dir.c_str(), 0755), 0);
+  {
+    rosbag::Bag in(kJackal, rosbag::bagmode::Read);
+    rosbag::Bag first(dir + "/run_0.bag", rosbag::bagmode::Write),
+        second(dir + "/run_1.bag", rosbag::bagmode::Write);
+    rosbag::View view(in);
+    for (const rosbag::MessageInstance& m : view)
+      (m.getTime().toSec() < 80.0 ? first : second).write(m.getTopic(), m.getTime(), m);
+    std::ofstream(dir + "/run_2.bag.active") << "being recorded";
+  }
+  const std::string whole = tempPath("whole.bag"), split = tempPath("split.bag"),
+                    listed = tempPath("listed.bag");
+  std::string err;
+  ASSERT_EQ(run({kJackal, "--config", kJackalConfig, "--out", whole}, nullptr, &err), 0) << err;
+  ASSERT_EQ(run({dir, "--config", kJackalConfig, "--out", split}, nullptr, &err), 0) << err;
+  EXPECT_NE(err.find("run_2.bag.active"), std::string::npos) << "skipped, with a warning";
+  ASSERT_EQ(run({dir + "/run_1.bag", dir + "/run_0.bag", "--config", kJackalConfig, "--out", listed},
+                nullptr, &err),
+            0)
+      << err;
+  const std::string bytes = fileBytes(whole);
+  EXPECT_TRUE(bytes == fileBytes(split)) << "run directory";
+  EXPECT_TRUE(bytes == fileBytes(listed)) << "splits given in any order";
+  for (const auto& f : {whole, split, listed, dir + "/run_0.bag", dir + "/run_1.bag",
+                        dir + "/run_2.bag.active"})
+    std::remove(f.c_str());
+  ::rmdir(dir.c_str());
 }
 
 TEST(Replay, PerceptionOverRenderedStereoFramesIsDeterministic) {
@@ -221,6 +255,28 @@ TEST(Replay, BadBagsGiveAClearErrorNotACrash) {
   EXPECT_EQ(run({kJackal, "--stack", "harvest", "--out", out_bag}, nullptr, &err), 2);
   EXPECT_NE(err.find("not implemented yet"), std::string::npos) << err;
   EXPECT_EQ(run({kJackal, "--imu", "/nothing", "--odom", "/none", "--out", out_bag}, nullptr, &err), 2);
+  // NaN and out-of-order samples: rejected and counted by the core, as in the node.
+  const std::string odd = tempPath("odd.bag");
+  {
+    rosbag::Bag in(kJackal, rosbag::bagmode::Read), bag(odd, rosbag::bagmode::Write);
+    rosbag::View view(in, rosbag::TopicQuery(std::vector<std::string>{
+                              "/imu/data", "/jackal_velocity_controller/odom"}));
+    int n = 0, imus = 0;
+    for (const rosbag::MessageInstance& m : view) {
+      if (++n > 400) break;
+      bag.write(m.getTopic(), m.getTime(), m);
+      auto imu = m.instantiate<sensor_msgs::Imu>();
+      if (!imu || (++imus != 100 && imus != 150)) continue;
+      sensor_msgs::Imu bad = *imu;  // a copy after the 100th and the 150th IMU message
+      if (imus == 100) bad.angular_velocity.z = std::nan("");
+      else bad.header.stamp -= ros::Duration(2.0);  // far behind the window: stale
+      bag.write(m.getTopic(), m.getTime(), bad);
+    }
+  }
+  std::string out;
+  ASSERT_EQ(run({odd, "--config", kJackalConfig, "--out", out_bag}, &out, &err), 0) << err;
+  EXPECT_NE(out.find("imu0: 200 accepted, 2 rejected"), std::string::npos) << out;
+  std::remove(odd.c_str());
   std::remove(truncated.c_str());
   std::remove(out_bag.c_str());
 }
