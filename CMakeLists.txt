@@ -252,12 +252,13 @@ add_dependencies(evaluate_localization ${PROJECT_NAME}_generate_messages_cpp)
 
 # scripts/replay: the cores over a recorded bag, lock-step, outputs into a new bag (docs/replay.md)
 add_library(${PROJECT_NAME}_replay STATIC
+  src/tools/replay_harvest.cpp
   src/tools/replay_localization.cpp
   src/tools/replay_perception.cpp
   src/tools/replay_run.cpp
 )
 target_link_libraries(${PROJECT_NAME}_replay ${PROJECT_NAME}_localization
-  ${PROJECT_NAME}_perception ${PROJECT_NAME}_config ${catkin_LIBRARIES})
+  ${PROJECT_NAME}_perception ${PROJECT_NAME}_task ${PROJECT_NAME}_config ${catkin_LIBRARIES})
 target_compile_definitions(${PROJECT_NAME}_replay PRIVATE
   COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(${PROJECT_NAME}_replay ${PROJECT_NAME}_generate_messages_cpp)

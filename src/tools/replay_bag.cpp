@@ -4,6 +4,7 @@
 //       localization: [--config FILE] [--imu TOPIC]... [--odom TOPIC] [--gps TOPIC]
 //                     [--static-tf "parent child x y z roll pitch yaw"]...
 //       perception:   [--config FILE] [--left TOPIC] [--right TOPIC]
+//       harvest:      the localization options, [--detector-config FILE] [--harvest-config FILE]
 #include <iostream>
 #include <string>
 #include <vector>

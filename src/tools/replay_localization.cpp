@@ -86,12 +86,14 @@ void LocalizationStack::output(double t) {
   nav_msgs::Odometry local, global;
   if (conv::toOdometryMsg(f.local(), params_.odom_frame, params_.base_link_frame, local)) {
     out_.write("/odometry/local", local.header.stamp, local);
+    if (on_odometry) on_odometry("/odometry/local", local.header.stamp.toSec());
     last_local_ = local;
     have_local_ = true;
   }
   if (f.global().initialized() &&
       conv::toOdometryMsg(f.global(), params_.map_frame, params_.base_link_frame, global)) {
     out_.write("/odometry/global", global.header.stamp, global);
+    if (on_odometry) on_odometry("/odometry/global", global.header.stamp.toSec());
     last_global_ = global;
     have_global_ = true;
   }
@@ -103,12 +105,14 @@ void LocalizationStack::output(double t) {
                              params_.base_link_frame, t_msg)) {
       odom_base.transforms.push_back(t_msg);
       out_.write("/tf", t_msg.header.stamp, odom_base);
+      if (on_tf) on_tf(t_msg);
     }
     if (f.global().initialized() &&
         conv::toTransformMsg(f.mapToOdom(), f.local().time(), params_.map_frame,
                              params_.odom_frame, t_msg)) {
       map_odom.transforms.push_back(t_msg);
       out_.write("/tf", t_msg.header.stamp, map_odom);
+      if (on_tf) on_tf(t_msg);
     }
   }
   Eigen::Vector3d lla;

@@ -1,9 +1,11 @@
 #pragma once
 // replay_bag --stack localization: the dual EKF (localization::Replayer) over a bag's IMUs,
 // wheel odometry and GPS, with the localization node's output timer emulated on the stamps.
+#include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <rosbag/message_instance.h>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -36,6 +38,11 @@ class LocalizationStack {
   /// Last /odometry/local and /odometry/global written; false when none.
   bool finalLocal(nav_msgs::Odometry& msg) const;
   bool finalGlobal(nav_msgs::Odometry& msg) const;
+
+  /// Optional: each /tf transform written (the harvest stack feeds perception with them) and
+  /// each /odometry/{local,global} written (topic, stamp).
+  std::function<void(const geometry_msgs::TransformStamped&)> on_tf;
+  std::function<void(const std::string&, double)> on_odometry;
 
  private:
   /// Output and slow-timer instants up to `clock` (exclusive), gaps capped.

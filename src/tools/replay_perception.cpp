@@ -49,7 +49,11 @@ bool PerceptionStack::addTf(const rosbag::MessageInstance& m) {
   if (!is_static && m.getTopic() != "/tf") return false;
   auto msg = m.instantiate<tf2_msgs::TFMessage>();
   if (!msg) return false;
-  for (const auto& t : msg->transforms) tf_.setTransform(t, "bag", is_static);
+  for (const auto& t : msg->transforms) {
+    if (replace_odom_base && t.header.frame_id == config_.odom_frame && t.child_frame_id == "base_link")
+      continue;
+    tf_.setTransform(t, "bag", is_static);
+  }
   return true;
 }
 
@@ -154,6 +158,7 @@ void PerceptionStack::process(const sensor_msgs::Image& left, const sensor_msgs:
     return;
   }
   out_.write("/bolls/detections", msg.header.stamp, msg);
+  if (on_detections) on_detections(msg);
   ++frames_;
   detections_ += static_cast<long>(msg.detections.size());
 }

@@ -7,6 +7,7 @@
 #include <tf2/buffer_core.h>
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <set>
@@ -14,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "cotton_rover/BollDetectionArray.h"
 #include "cotton_rover/perception/detector_config.h"
 #include "replay_output.h"
 
@@ -45,6 +47,8 @@ class PerceptionStack {
   const StereoTopics& topics() const { return topics_; }
   /// One /tf or /tf_static message (bag message); false when it is neither.
   bool addTf(const rosbag::MessageInstance& m);
+  /// A transform from elsewhere (the replayed localization's odom->base_link).
+  void addTransform(const geometry_msgs::TransformStamped& t) { tf_.setTransform(t, "replay"); }
   /// One camera_info message; false when on neither info topic.
   bool addInfo(const rosbag::MessageInstance& m);
   /// One image; false when on neither image topic.
@@ -55,6 +59,12 @@ class PerceptionStack {
   long unpaired() const { return unpaired_; }    ///< images whose other half never came
   long detections() const { return detections_; }
   const std::string& lastProblem() const { return problem_; }
+
+  /// Set: the bag's own odom_frame -> base_link transforms are ignored (addTransform() gives
+  /// the replayed ones).
+  bool replace_odom_base = false;
+  /// Optional: each /bolls/detections written.
+  std::function<void(const cotton_rover::BollDetectionArray&)> on_detections;
 
  private:
   void process(const sensor_msgs::Image& left, const sensor_msgs::Image& right);

@@ -16,6 +16,7 @@
 #include <rosbag/view.h>
 
 #include "cotton_rover/common/yaml_param_reader.h"
+#include "replay_harvest.h"
 #include "replay_localization.h"
 #include "replay_perception.h"
 
@@ -66,7 +67,10 @@ int usage(std::ostream& err, const std::string& error) {
          "  --stack perception: the boll detector over the stereo pairs; --config FILE (default\n"
          "  config/boll_detector.yaml), --left/--right TOPIC (default /camera/{left,right}/image_raw,\n"
          "  else image_throttled); camera transforms from the bag's /tf and /tf_static.\n"
-         "  --stack harvest: not implemented yet.\n";
+         "  --stack harvest: localization, then perception on its odom->base_link, then the harvest\n"
+         "  task open-loop over the recorded /manipulator/status and /navigation/status (what it\n"
+         "  decides; it cannot act); --config is the localization's, --detector-config FILE,\n"
+         "  --harvest-config FILE (default config/harvest.yaml).\n";
   return 2;
 }
 
@@ -87,6 +91,22 @@ void printPose(std::ostream& out, const std::string& topic, bool have,
       << m.pose.pose.position.y << " yaw " << yawOf(m.pose.pose.orientation) << " (stamp "
       << std::setprecision(3) << m.header.stamp.toSec() << ")\n";
   out.unsetf(std::ios::floatfield);
+}
+
+template <class P>
+bool loadConfig(const std::string& file, P& params, std::ostream& err) {
+  try {
+    const auto reader = common::YamlParamReader::fromFile(file);
+    const auto errors = common::loadParams(reader, params);
+    if (!errors.empty()) {
+      err << kProgram << ": bad config " << file << ":\n" << common::joinErrors(errors) << "\n";
+      return false;
+    }
+  } catch (const std::exception& e) {
+    err << kProgram << ": " << e.what() << "\n";
+    return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -132,7 +152,8 @@ bool expandBagArguments(const std::vector<std::string>& args, std::vector<std::s
 
 int runReplay(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   std::vector<std::string> inputs;
-  std::string output, stack = "localization", left, right, error;
+  std::string output, stack = "localization", left, right, error, detector_config,
+      harvest_config = "config/harvest.yaml";
   localization::LocalizationOptions loc_options;
   bool config_given = false;
   std::vector<std::string> argv_storage(args);
@@ -155,6 +176,8 @@ int runReplay(const std::vector<std::string>& args, std::ostream& out, std::ostr
     else if (a == "--stack") ok = value(stack);
     else if (a == "--left") ok = value(left);
     else if (a == "--right") ok = value(right);
+    else if (a == "--detector-config") ok = value(detector_config);
+    else if (a == "--harvest-config") ok = value(harvest_config);
     else if (a == "-h" || a == "--help") return usage(err, "");
     else if (!a.empty() && a[0] == '-') return usage(err, "unknown argument " + a);
     else inputs.push_back(a);
@@ -162,11 +185,7 @@ int runReplay(const std::vector<std::string>& args, std::ostream& out, std::ostr
   }
   if (inputs.empty()) return usage(err, "no input bag");
   if (output.empty()) return usage(err, "--out NEW.bag is required");
-  if (stack == "harvest") {
-    err << kProgram << ": --stack harvest is not implemented yet (use localization or perception)\n";
-    return 2;
-  }
-  if (stack != "localization" && stack != "perception")
+  if (stack != "localization" && stack != "perception" && stack != "harvest")
     return usage(err, "unknown stack " + stack + " (localization, perception or harvest)");
 
   std::vector<std::string> files;
@@ -205,8 +224,11 @@ int runReplay(const std::vector<std::string>& args, std::ostream& out, std::ostr
   localization::LocalizationParams loc_params;
   std::vector<localization::StaticTf> static_tfs;
   perception::BollDetectorConfig det_config;
+  task::HarvestNodeConfig harvest_cfg;
   StereoTopics stereo;
-  if (stack == "localization") {
+  const bool with_localization = stack != "perception", with_perception = stack != "localization",
+             with_harvest = stack == "harvest";
+  if (with_localization) {
     loc_options.config = userPath(loc_options.config);
     const int loaded = localization::loadLocalizationOptions(loc_options, loc_params, static_tfs, error);
     if (loaded == 2) return usage(err, error);
@@ -224,23 +246,24 @@ int runReplay(const std::vector<std::string>& args, std::ostream& out, std::ostr
           << " (see --imu/--odom/--gps)\n";
       return 2;
     }
-  } else {
-    const std::string config = userPath(config_given ? loc_options.config : "config/boll_detector.yaml");
-    try {
-      const auto reader = common::YamlParamReader::fromFile(config);
-      const auto errors = common::loadParams(reader, det_config);
-      if (!errors.empty()) {
-        err << kProgram << ": bad config " << config << ":\n" << common::joinErrors(errors) << "\n";
-        return 1;
-      }
-    } catch (const std::exception& e) {
-      err << kProgram << ": " << e.what() << "\n";
-      return 1;
-    }
+  }
+  if (with_perception) {
+    if (detector_config.empty())
+      detector_config = stack == "perception" && config_given ? loc_options.config : "config/boll_detector.yaml";
+    if (!loadConfig(userPath(detector_config), det_config, err)) return 1;
     det_config.resolvePaths(COTTON_ROVER_SOURCE_DIR);
     if (!chooseStereoTopics(topics, left, right, stereo, error)) {
       err << kProgram << ": " << sources << ": " << error << "\n";
       return 2;
+    }
+  }
+  if (with_harvest) {
+    if (!loadConfig(userPath(harvest_config), harvest_cfg, err)) return 1;
+    for (const char* t : {"/manipulator/status", "/navigation/status"}) {
+      if (!topics.count(t)) {
+        err << kProgram << ": no " << t << " in " << sources << " (the harvest stack replays the task on it)\n";
+        return 2;
+      }
     }
   }
 
@@ -256,9 +279,23 @@ int runReplay(const std::vector<std::string>& args, std::ostream& out, std::ostr
   long read = 0;
   std::unique_ptr<LocalizationStack> loc_stack;
   std::unique_ptr<PerceptionStack> per_stack;
+  std::unique_ptr<HarvestStack> harvest_stack;
+  // For the harvest stack: the replayed localization's transforms and pose stamps, the
+  // replayed detections.
+  std::vector<geometry_msgs::TransformStamped> replayed_tfs;
+  std::vector<double> pose_stamps;
+  std::vector<cotton_rover::BollDetectionArray> detections;
   try {
-    if (stack == "localization") {
+    if (with_localization) {
       loc_stack = std::make_unique<LocalizationStack>(loc_params, *out_bag);
+      if (with_harvest) {
+        loc_stack->on_tf = [&](const geometry_msgs::TransformStamped& t) {
+          if (t.child_frame_id == loc_params.base_link_frame) replayed_tfs.push_back(t);
+        };
+        loc_stack->on_odometry = [&](const std::string& topic, double stamp) {
+          if (topic == harvest_cfg.pose_topic) pose_stamps.push_back(stamp);
+        };
+      }
       if (topics.count("/tf_static")) {  // mounts: --static-tf first, then the bag's
         auto view = viewOf({"/tf_static"});
         for (const auto& tf : localization::staticTfsOf(*view)) static_tfs.push_back(tf);
@@ -272,14 +309,22 @@ int runReplay(const std::vector<std::string>& args, std::ostream& out, std::ostr
         loc_stack->add(m);
       }
       loc_stack->finish();
-    } else {
+    }
+    if (with_perception) {
       try {
         per_stack = std::make_unique<PerceptionStack>(det_config, stereo, *out_bag);
       } catch (const std::exception& e) {
         err << kProgram << ": cannot load the detector: " << e.what() << "\n";
-        out_bag->close();
+        out_bag.reset();
         std::remove(output.c_str());
         return 1;
+      }
+      if (with_harvest) {  // camera poses from the replayed localization
+        per_stack->replace_odom_base = true;
+        for (const auto& t : replayed_tfs) per_stack->addTransform(t);
+        per_stack->on_detections = [&](const cotton_rover::BollDetectionArray& d) {
+          detections.push_back(d);
+        };
       }
       {
         auto view = viewOf({"/tf", "/tf_static", stereo.left_info, stereo.right_info});
@@ -293,6 +338,18 @@ int runReplay(const std::vector<std::string>& args, std::ostream& out, std::ostr
         ++read;
         per_stack->addImage(m);
       }
+    }
+    if (with_harvest) {
+      try {
+        harvest_stack = std::make_unique<HarvestStack>(harvest_cfg, topics.count("/harvest/state") > 0, *out_bag);
+      } catch (const std::exception& e) {
+        err << kProgram << ": bad harvest config: " << e.what() << "\n";
+        out_bag.reset();
+        std::remove(output.c_str());
+        return 1;
+      }
+      read += runHarvest(*viewOf({"/manipulator/status", "/navigation/status", "/harvest/state"}),
+                         detections, pose_stamps, *harvest_stack);
     }
     out_bag->close();
   } catch (const std::exception& e) {  // rosbag::BagException and its kinds
@@ -331,8 +388,12 @@ int runReplay(const std::vector<std::string>& args, std::ostream& out, std::ostr
         << per_stack->unpaired() << " unpaired; " << per_stack->detections() << " detections\n";
     if (!per_stack->lastProblem().empty())
       out << "  last rejection: " << per_stack->lastProblem() << "\n";
-    out << "final /odometry/global: none (stack perception)\nfinal /odometry/local: none (stack perception)\n";
+    if (!loc_stack)
+      out << "final /odometry/global: none (stack perception)\nfinal /odometry/local: none (stack perception)\n";
   }
+  if (harvest_stack)
+    out << "harvest (open loop, " << harvest_stack->ticks() << " ticks, " << harvest_stack->events()
+        << " events): " << harvest_stack->summary() << "\n";
   return 0;
 }
 

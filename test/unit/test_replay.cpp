@@ -21,7 +21,10 @@
 
 #include "../../src/tools/replay_localization.h"
 #include "../../src/tools/replay_run.h"
+#include "../../src/nodes/sim_conversions.h"
 #include "cotton_rover/BollDetectionArray.h"
+#include "cotton_rover/HarvestState.h"
+#include "cotton_rover/NavigationStatus.h"
 #include "cotton_rover/common/yaml_param_reader.h"
 #include "cotton_rover/localization/bag_replay.h"
 #include "cotton_rover/sim/camera.h"
@@ -58,6 +61,38 @@ int run(const std::vector<std::string>& args, std::string* out = nullptr,
   if (out) *out = o.str();
   if (err) *err = e.str();
   return code;
+}
+
+geometry_msgs::TransformStamped transform(const Eigen::Isometry3d& T, const std::string& parent,
+                                          const std::string& child, const ros::Time& stamp) {
+  geometry_msgs::TransformStamped t;
+  t.header.stamp = stamp;
+  t.header.frame_id = parent;
+  t.child_frame_id = child;
+  t.transform.translation.x = T.translation().x();
+  t.transform.translation.y = T.translation().y();
+  t.transform.translation.z = T.translation().z();
+  const Eigen::Quaterniond q(T.linear());
+  t.transform.rotation.w = q.w();
+  t.transform.rotation.x = q.x();
+  t.transform.rotation.y = q.y();
+  t.transform.rotation.z = q.z();
+  return t;
+}
+
+/// /tf_static of the simulated rover: both optical frames and manipulator_link in base_link.
+tf2_msgs::TFMessage modelTfs(const sim::WorldParams& world, const ros::Time& stamp) {
+  Eigen::Isometry3d manip = Eigen::Isometry3d::Identity();
+  manip.translation() = Eigen::Vector3d(world.manipulator.base_position[0],
+                                        world.manipulator.base_position[1],
+                                        world.manipulator.base_position[2]);
+  tf2_msgs::TFMessage statics;
+  statics.transforms.push_back(transform(sim::opticalInBase(world.camera, false), "base_link",
+                                         world.camera.left_frame_id, stamp));
+  statics.transforms.push_back(transform(sim::opticalInBase(world.camera, true), "base_link",
+                                         world.camera.right_frame_id, stamp));
+  statics.transforms.push_back(transform(manip, "base_link", "manipulator_link", stamp));
+  return statics;
 }
 
 /// The last message of `topic` in the bag (stamp order); false when none.
@@ -158,33 +193,8 @@ TEST(Replay, PerceptionOverRenderedStereoFramesIsDeterministic) {
   const std::string input = tempPath("stereo_in.bag");
   {
     rosbag::Bag bag(input, rosbag::bagmode::Write);
-    auto transform = [](const Eigen::Isometry3d& T, const std::string& parent,
-                        const std::string& child, const ros::Time& stamp) {
-      geometry_msgs::TransformStamped t;
-      t.header.stamp = stamp;
-      t.header.frame_id = parent;
-      t.child_frame_id = child;
-      t.transform.translation.x = T.translation().x();
-      t.transform.translation.y = T.translation().y();
-      t.transform.translation.z = T.translation().z();
-      const Eigen::Quaterniond q(T.linear());
-      t.transform.rotation.w = q.w();
-      t.transform.rotation.x = q.x();
-      t.transform.rotation.y = q.y();
-      t.transform.rotation.z = q.z();
-      return t;
-    };
-    Eigen::Isometry3d manip = Eigen::Isometry3d::Identity();
-    manip.translation() = Eigen::Vector3d(world.manipulator.base_position[0],
-                                          world.manipulator.base_position[1],
-                                          world.manipulator.base_position[2]);
     const ros::Time t0(100.0);
-    tf2_msgs::TFMessage statics;
-    statics.transforms.push_back(
-        transform(sim::opticalInBase(cam, false), "base_link", cam.left_frame_id, t0));
-    statics.transforms.push_back(
-        transform(sim::opticalInBase(cam, true), "base_link", cam.right_frame_id, t0));
-    statics.transforms.push_back(transform(manip, "base_link", "manipulator_link", t0));
+    const tf2_msgs::TFMessage statics = modelTfs(world, t0);
     bag.write("/tf_static", t0, statics);
     const Eigen::Vector2d start = field.rowStart(0), dir = field.rowDirection();
     const double yaw = std::atan2(dir.y(), dir.x());
@@ -237,6 +247,71 @@ TEST(Replay, PerceptionOverRenderedStereoFramesIsDeterministic) {
   std::remove(b.c_str());
 }
 
+TEST(Replay, HarvestOpenLoopOverASimulatedRunIsDeterministic) {
+  // A few seconds of the simulated picking field, standing: both IMUs, RTK fixes, the stereo
+  // pair at 5 Hz, manipulator status from the simulator; /wheel_odom (standing) and an idle
+  // /navigation/status as the nodes would have recorded them.
+  sim::WorldParams params;
+  ASSERT_TRUE(sim::loadScenarioFile(kRoot + "/config/scenarios/paper_picking.yaml", params).empty());
+  params.camera.enabled = true;
+  params.camera.rate = 5.0;
+  sim::World world(params);
+  const double offset = 100.0;
+  const std::string input = tempPath("harvest_in.bag");
+  {
+    rosbag::Bag bag(input, rosbag::bagmode::Write);
+    bag.write("/tf_static", ros::Time(offset), modelTfs(params, ros::Time(offset)));
+    for (int step = 0; step < 100; ++step) {  // 5 s in 50 ms steps
+      world.advance(0.05);
+      const ros::Time now = nodes::toRosTime(static_cast<int64_t>((step + 1) * 50000000LL), offset);
+      for (const auto& imu : world.drainImu())
+        bag.write(imu.frame_id == "imu1_link" ? "/imu_link1/data" : "/imu_link2/data",
+                  nodes::toRosTime(imu.stamp_ns, offset), nodes::toMsg(imu, offset));
+      for (const auto& fix : world.drainGps())
+        bag.write("/gps/fix", nodes::toRosTime(fix.stamp_ns, offset), nodes::toMsg(fix, offset));
+      for (const auto& m : world.drainManipulatorStatus())
+        bag.write("/manipulator/status", nodes::toRosTime(m.stamp_ns, offset), nodes::toMsg(m, offset));
+      world.drainDriveStatus();
+      for (const auto& f : world.drainCameraFrames()) {
+        const ros::Time t = nodes::toRosTime(f.stamp_ns, offset);
+        bag.write("/camera/left/camera_info", t, nodes::toMsg(f.left_info, t));
+        bag.write("/camera/right/camera_info", t, nodes::toMsg(f.right_info, t));
+        bag.write("/camera/left/image_throttled", t, nodes::toMsg(f.left, f.left_info.frame_id, t));
+        bag.write("/camera/right/image_throttled", t, nodes::toMsg(f.right, f.right_info.frame_id, t));
+      }
+      nav_msgs::Odometry odom;
+      odom.header.stamp = now;
+      odom.header.frame_id = "odom";
+      odom.child_frame_id = "base_link";
+      for (int i = 0; i < 6; ++i) odom.twist.covariance[7 * i] = 1e-4;
+      bag.write("/wheel_odom", now, odom);
+      cotton_rover::NavigationStatus nav;
+      nav.header.stamp = now;
+      bag.write("/navigation/status", now, nav);
+    }
+  }
+  const std::string a = tempPath("harvest_a.bag"), b = tempPath("harvest_b.bag");
+  std::string out, err;
+  ASSERT_EQ(run({input, "--stack", "harvest", "--out", a}, &out, &err), 0) << err;
+  std::cout << out;
+  EXPECT_NE(out.find("harvest (open loop"), std::string::npos) << out;
+  cotton_rover::HarvestState state;
+  long states = 0;
+  ASSERT_TRUE(lastOf(a, "/harvest/state", state, &states));
+  EXPECT_GT(states, 80) << "20 Hz over ~5 s";
+  nav_msgs::Odometry global;
+  EXPECT_TRUE(lastOf(a, "/odometry/global", global)) << "the localization stack ran";
+  cotton_rover::BollDetectionArray frame;
+  long frames = 0;
+  EXPECT_TRUE(lastOf(a, "/bolls/detections", frame, &frames)) << "perception ran on its TF";
+  EXPECT_GT(frames, 15);
+  ASSERT_EQ(run({input, "--stack", "harvest", "--out", b}, nullptr, &err), 0) << err;
+  EXPECT_TRUE(fileBytes(a) == fileBytes(b)) << "two runs, two different files";
+  std::remove(input.c_str());
+  std::remove(a.c_str());
+  std::remove(b.c_str());
+}
+
 TEST(Replay, BadBagsGiveAClearErrorNotACrash) {
   const std::string truncated = tempPath("truncated.bag"), out_bag = tempPath("out.bag");
   {
@@ -253,7 +328,7 @@ TEST(Replay, BadBagsGiveAClearErrorNotACrash) {
   EXPECT_EQ(run({kJackal, "--stack", "perception", "--out", out_bag}, nullptr, &err), 2);
   EXPECT_NE(err.find("jackal_test2.bag"), std::string::npos) << err;
   EXPECT_EQ(run({kJackal, "--stack", "harvest", "--out", out_bag}, nullptr, &err), 2);
-  EXPECT_NE(err.find("not implemented yet"), std::string::npos) << err;
+  EXPECT_NE(err.find("jackal_test2.bag"), std::string::npos) << err;
   EXPECT_EQ(run({kJackal, "--imu", "/nothing", "--odom", "/none", "--out", out_bag}, nullptr, &err), 2);
   // NaN and out-of-order samples: rejected and counted by the core, as in the node.
   const std::string odd = tempPath("odd.bag");
