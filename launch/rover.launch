@@ -25,6 +25,7 @@
   <arg name="target" default="$(arg dnn_target)" doc="OpenCV DNN target for boll_detector (cpu | cuda | cuda_fp16); empty = cuda with backend:=cuda, else the detector_config's"/>
   <arg name="record" default="true" doc="record the run (rosbag splits and run.yaml, docs/record.md)"/>
   <arg name="record_images" default="throttled" doc="images in the record: throttled (stereo pairs at record_image_rate) | full | none"/>
+  <arg name="datum" default="" doc="'[lat, lon, alt, heading]' of the map frame (e.g. a corner of the field): set it so that a path taught on one day lines up on another; empty = the map frame starts at the first good fix of each launch"/>
   <arg name="record_image_rate" default="0.5" doc="stereo pairs per second with record_images:=throttled [Hz] (0.5 Hz: ~10 GB per hour; 2 Hz: ~40 GB)"/>
   <arg name="notes" default="" doc="operator's notes for the run's run.yaml (field, weather, rows, ...)"/>
   <arg name="runs_dir" default="" doc="directory of the run directories; empty = ~/.ros/cotton_rover/runs ($ROS_HOME/cotton_rover/runs)"/>
@@ -40,6 +41,7 @@
     <arg name="record" value="$(arg record)"/>
     <arg name="images" value="$(arg record_images)"/>
     <arg name="image_rate" value="$(arg record_image_rate)"/>
+    <arg name="datum" value="$(arg datum)"/>
     <arg name="notes" value="$(arg notes)"/>
     <arg name="runs_dir" value="$(arg runs_dir)"/>
     <arg name="launch_name" value="rover"/>
@@ -62,7 +64,9 @@
 
   <include file="$(find cotton_rover)/launch/include/drive_odometry.launch"/>
   <!-- map frame from the first good RTK fix -->
-  <include file="$(find cotton_rover)/launch/include/localization.launch"/>
+  <include file="$(find cotton_rover)/launch/include/localization.launch">
+    <arg name="datum" value="$(arg datum)"/>
+  </include>
 
   <group if="$(arg harvest)">
     <node pkg="cotton_rover" type="navigation" name="navigation" required="true">

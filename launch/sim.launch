@@ -40,6 +40,7 @@
     <arg name="runs_dir" value="$(arg runs_dir)"/>
     <arg name="launch_name" value="$(arg launch_name)"/>
     <arg name="scenario" value="$(arg scenario)"/>
+    <arg name="datum" value="$(arg datum)"/>
     <arg name="path_file" value="$(arg record_path_file)"/>
     <arg name="configs" value="$(find cotton_rover)/config/scenarios/$(arg scenario) $(arg record_hardware_configs) $(find cotton_rover)/config/wheel_odometry.yaml $(arg record_localization_config) $(arg record_configs)"/>
   </include>

@@ -16,6 +16,7 @@
   <arg name="notes" default="" doc="operator's free text for run.yaml (field, weather, row numbers, ...)"/>
   <arg name="launch_name" default="" doc="the launch that records: rover | sim | demo | lockstep (run.yaml launch)"/>
   <arg name="scenario" default="" doc="simulator scenario file (sim only); non-empty also records the simulator's truth topics"/>
+  <arg name="datum" default="" doc="the localization's map datum '[lat, lon, alt, heading]' for run.yaml; empty = the map frame starts at the first good fix"/>
   <arg name="path_file" default="" doc="taught path file copied to the run; empty = navigation.yaml's path_file among configs, none = no path"/>
   <arg name="configs" default="" doc="space-separated config files used by the launch, copied into the run with their sha256"/>
   <arg name="config" default="$(find cotton_rover)/config/record.yaml" doc="the topic lists and rosbag settings"/>
@@ -31,6 +32,7 @@
       <param name="launch_name" type="str" value="$(arg launch_name)"/>
       <param name="scenario" type="str" value="$(arg scenario)"/>
       <param name="path_file" type="str" value="$(arg path_file)"/>
+      <param name="datum" type="str" value="$(arg datum)"/>
       <param name="configs" type="str" value="$(arg configs)"/>
       <param name="config" type="str" value="$(arg config)"/>
     </node>

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <ctime>
 #include <fstream>
+#include <iomanip>
 #include <sstream>
 #include <stdexcept>
 
@@ -102,6 +103,7 @@ void HarvestRecorder::write(const std::string& topic, const M& msg) {
 void HarvestRecorder::onStart(const sim::World& world, const control::Path& path) {
   const sim::WorldParams& p = world.params();
   imu2_frame_ = p.imu2.frame_id;
+  datum_ = {p.field.latitude, p.field.longitude, p.field.altitude};
   const ros::Time stamp = rosTime(world.time());
   tf2_msgs::TFMessage tf;
   tf.transforms.push_back(mount(p.imu1.frame_id, at(p.imu1.position), stamp));
@@ -207,6 +209,9 @@ void HarvestRecorder::finish(const eval::HarvestRunResult& result, const std::ve
     << "git_dirty: " << (revision.empty() ? "null" : (dirty.empty() ? "false" : "true")) << "\n"
     << "host: \"" << run("hostname") << "\"\n"
     << "path_file: path.path\n"
+    << std::setprecision(12) << "datum: [" << datum_[0] << ", " << datum_[1] << ", " << datum_[2]
+    << ", 0.0]  # the map frame: the scenario's field origin (latitude, longitude, altitude, heading)\n"
+    << std::setprecision(6)
     << "images: " << (options_.image_rate > 0.0 ? "throttled" : "none") << "\n"
     << "image_rate: " << options_.image_rate << "\n"
     << "split_size_mb: 0\n"

@@ -55,6 +55,7 @@ class HarvestRecorder : public eval::HarvestRunObserver {
   bool open_ = false;
   long messages_ = 0;
   std::string imu2_frame_;
+  std::vector<double> datum_{0.0, 0.0, 0.0};  ///< field origin: latitude, longitude, altitude
   common::WheelOdometry wheel_odometry_;
   long last_image_period_ = -1;
   double last_truth_bolls_ = -1e9;

@@ -11,6 +11,7 @@
 #include <iomanip>
 #include <memory>
 #include <set>
+#include <sstream>
 
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
@@ -19,6 +20,7 @@
 #include "replay_harvest.h"
 #include "replay_localization.h"
 #include "replay_perception.h"
+#include "tool_common.h"
 
 #ifndef COTTON_ROVER_SOURCE_DIR
 #error "COTTON_ROVER_SOURCE_DIR must point at the repository"
@@ -36,10 +38,7 @@ bool isDirectory(const std::string& path) {
   return ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
 }
 
-bool exists(const std::string& path) {
-  struct stat st;
-  return ::stat(path.c_str(), &st) == 0;
-}
+using tools::exists;
 
 std::string realPath(const std::string& path) {
   char* p = ::realpath(path.c_str(), nullptr);
@@ -219,6 +218,25 @@ int runReplay(const std::vector<std::string>& args, std::ostream& out, std::ostr
     for (auto& b : bags) v->addQuery(*b, rosbag::TopicQuery(wanted));
     return v;
   };
+
+  // The run's map frame: --datum, else the datum its run.yaml names (sim, lock-step and rovers
+  // launched with a datum), else the config's (the first good fix).
+  if (loc_options.datum.empty()) {
+    const std::string run_yaml = cotton_rover::tools::dirName(files.front()) + "/run.yaml";
+    if (exists(run_yaml)) {
+      try {
+        std::vector<double> d;
+        if (common::YamlParamReader::fromFile(run_yaml).getNumberList("datum", d) && d.size() == 4) {
+          std::ostringstream text;
+          text << std::setprecision(12) << d[0] << " " << d[1] << " " << d[2] << " " << d[3];
+          loc_options.datum = text.str();
+          err << kProgram << ": map frame from " << run_yaml << ": datum " << loc_options.datum << "\n";
+        }
+      } catch (const std::exception& e) {
+        err << kProgram << ": warning: " << run_yaml << " unreadable (" << e.what() << "): datum not taken\n";
+      }
+    }
+  }
 
   // The stack.
   localization::LocalizationParams loc_params;

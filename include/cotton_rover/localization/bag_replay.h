@@ -160,12 +160,14 @@ struct LocalizationOptions {
   std::string config = "config/localization.yaml";
   std::vector<std::string> imus, static_tfs;
   std::string odom, gps;
+  std::string datum;  ///< "lat lon alt heading": the map frame of the run (navsat use_datum); "" = the config's
 };
 
 inline const char* localizationOptionsHelp() {
   return "  --config FILE (default config/localization.yaml); --imu TOPIC (at most twice), --odom\n"
          "  TOPIC, --gps TOPIC override its topics (and enable those sensors); --static-tf\n"
-         "  \"parent child x y z roll pitch yaw\" (repeatable) gives sensor mounts.\n";
+         "  \"parent child x y z roll pitch yaw\" (repeatable) gives sensor mounts; --datum\n"
+         "  \"lat lon alt heading\" puts the map frame there (navsat use_datum), as the run did.\n";
 }
 
 /// If argv[i] is one of the options above, consume it and its value (i advances) and return 1;
@@ -178,6 +180,7 @@ inline int parseLocalizationOption(int argc, char** argv, int& i, LocalizationOp
   if (a == "--config") target = &o.config;
   else if (a == "--odom") target = &o.odom;
   else if (a == "--gps") target = &o.gps;
+  else if (a == "--datum") target = &o.datum;
   else if (a == "--imu") list = &o.imus;
   else if (a == "--static-tf") list = &o.static_tfs;
   else return 0;
@@ -229,6 +232,21 @@ inline int loadLocalizationOptions(const LocalizationOptions& o, LocalizationPar
   if (!o.gps.empty()) {
     params.gps0.enabled = true;
     params.gps0.topic = o.gps;
+  }
+  if (!o.datum.empty()) {
+    std::istringstream s(o.datum);
+    std::vector<double> d(4, 0.0);
+    if (!(s >> d[0] >> d[1] >> d[2] >> d[3])) {
+      error = "--datum wants \"lat lon alt heading\", got \"" + o.datum + "\"";
+      return 2;
+    }
+    params.navsat.use_datum = true;
+    params.navsat.datum = d;
+    const auto errors = params.validate();
+    if (!errors.empty()) {
+      error = "--datum " + o.datum + ":\n" + common::joinErrors(errors);
+      return 2;
+    }
   }
   return 0;
 }
