@@ -101,7 +101,7 @@ class GpsdTest(unittest.TestCase):
 
         def fixes(phase, settle=1.5):
             t0, t1 = spans[phase]
-            return self.between(self.fixes, t0 + settle, t1 + 0.5)
+            return self.between(self.fixes, t0 + settle, t1)  # the next phase's first fix comes just after t1
 
         def diags(phase, settle=1.5):
             t0, t1 = spans[phase]
@@ -123,7 +123,8 @@ class GpsdTest(unittest.TestCase):
 
         garbage = fixes('garbage', settle=0.5)
         self.assertGreaterEqual(len(garbage), 2, 'fixes stopped during garbage')
-        self.assertTrue(all(m.status.status == NavSatStatus.STATUS_GBAS_FIX for m in garbage))
+        self.assertTrue(all(m.status.status == NavSatStatus.STATUS_GBAS_FIX for m in garbage),
+                        [m.status.status for m in garbage])
 
         flt = fixes('float')
         self.assertGreaterEqual(len(flt), 2)
