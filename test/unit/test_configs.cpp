@@ -14,10 +14,12 @@
 #include "cotton_rover/demo/drive_demo.h"
 #include "cotton_rover/demo/harvest_demo.h"
 #include "cotton_rover/demo/navigation_demo.h"
+#include "cotton_rover/gps/gpsd_reports.h"
 #include "cotton_rover/hardware/bridge_params.h"
 #include "cotton_rover/hardware/fake_hardware_params.h"
 #include "cotton_rover/localization/dual_filter.h"
 #include "cotton_rover/perception/detector_config.h"
+#include "cotton_rover/preflight/preflight.h"
 #include "cotton_rover/sim/run_params.h"
 #include "cotton_rover/task/harvest_config.h"
 
@@ -53,12 +55,14 @@ checkers() {
           {"drive_bridge.yaml", checkFile<cotton_rover::hardware::DriveBridgeParams>},
           {"fake_hardware.yaml", checkFile<cotton_rover::hardware::FakeHardwareParams>},
           {"field_sim.yaml", checkFile<cotton_rover::sim::SimRunParams>},
+          {"gps.yaml", checkFile<cotton_rover::gps::GpsParams>},
           {"harvest.yaml", checkFile<cotton_rover::task::HarvestNodeConfig>},
           {"localization.yaml", checkFile<cotton_rover::localization::LocalizationParams>},
           {"localization_jackal.yaml", checkFile<cotton_rover::localization::LocalizationParams>},
           {"manipulator_bridge.yaml", checkFile<cotton_rover::hardware::ManipulatorBridgeParams>},
           {"navigation.yaml", checkFile<cotton_rover::control::NavigationConfig>},
           {"path_recorder.yaml", checkFile<cotton_rover::control::PathRecorderConfig>},
+          {"preflight.yaml", checkFile<cotton_rover::preflight::PreflightParams>},
           {"wheel_odometry.yaml", checkFile<cr::WheelOdometryParams>},
       };
   return table;
