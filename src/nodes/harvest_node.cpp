@@ -8,6 +8,9 @@
 //   harvest/structure (StateMachineStructure, latched, with the active state on every change).
 // Services: ~start, ~pause, ~resume, ~stop, ~reset (std_srvs/Trigger), ~estop (std_srvs/SetBool).
 // Parameters: config/harvest.yaml (struct cotton_rover::task::HarvestNodeConfig).
+// With wait_for_preflight, ~start (and auto_start) are refused until preflight/ok (std_msgs/Bool)
+// is true; the answer names the failed checks (the summary of preflight/report).
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
 #include <std_msgs/Bool.h>
@@ -44,7 +47,29 @@ class HarvestNode {
     subs_.push_back(nh.subscribe("bolls/detections", 5, &HarvestNode::onBolls, this));
     subs_.push_back(nh.subscribe(cfg_.pose_topic, 5, &HarvestNode::onPose, this));
     subs_.push_back(nh.subscribe("/estop", 5, &HarvestNode::onEstop, this));
-    services_.push_back(trigger(pnh, "start", [this] { machine_.start(); }));
+    if (cfg_.wait_for_preflight) {
+      subs_.push_back(nh.subscribe<std_msgs::Bool>("preflight/ok", 1, [this](const std_msgs::Bool::ConstPtr& m) {
+        if (m->data && !preflight_ok_) ROS_INFO("harvest: pre-flight passed");
+        preflight_ok_ = m->data;
+      }));
+      subs_.push_back(nh.subscribe<diagnostic_msgs::DiagnosticArray>(
+          "preflight/report", 1, [this](const diagnostic_msgs::DiagnosticArray::ConstPtr& m) {
+            if (!m->status.empty()) preflight_reason_ = m->status.front().message;
+          }));
+    }
+    services_.push_back(pnh.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
+        "start", [this](std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+          if (!preflightPassed(res.message)) {
+            res.success = false;
+            ROS_WARN("harvest: start refused: %s", res.message.c_str());
+            return true;
+          }
+          machine_.start();
+          res.success = true;
+          res.message = "start requested (takes effect at the next tick)";
+          ROS_INFO("harvest: start requested");
+          return true;
+        }));
     services_.push_back(trigger(pnh, "pause", [this] { machine_.pause(); }));
     services_.push_back(trigger(pnh, "resume", [this] { machine_.resume(); }));
     services_.push_back(trigger(pnh, "stop", [this] { machine_.stop(); }));
@@ -70,6 +95,14 @@ class HarvestNode {
           ROS_INFO("harvest: %s requested", name.c_str());
           return true;
         });
+  }
+
+  /// True unless wait_for_preflight and preflight/ok is not (yet) true; else `why` says why.
+  bool preflightPassed(std::string& why) const {
+    if (!cfg_.wait_for_preflight || preflight_ok_) return true;
+    why = "pre-flight not passed: " + (preflight_reason_.empty() ? std::string("no result yet (is the preflight node running?)")
+                                                                   : preflight_reason_);
+    return false;
   }
 
   void onManipulator(const ManipulatorStatus::ConstPtr& m) {
@@ -141,6 +174,11 @@ class HarvestNode {
     }
     if (!std::isfinite(ready_since_)) ready_since_ = inputs_.now;
     if (inputs_.now - ready_since_ < cfg_.start_delay) return;
+    std::string why;
+    if (!preflightPassed(why)) {
+      ROS_WARN_THROTTLE(10.0, "harvest: auto start waits: %s", why.c_str());
+      return;
+    }
     ROS_INFO("harvest: every input is there: starting");
     machine_.start();
     auto_started_ = true;
@@ -156,6 +194,8 @@ class HarvestNode {
   double ready_since_ = std::numeric_limits<double>::quiet_NaN();
   bool auto_started_ = false;
   bool estop_ = false;
+  bool preflight_ok_ = false;
+  std::string preflight_reason_;
   std::string last_state_;
   ros::Publisher manip_cmd_pub_, nav_cmd_pub_, state_pub_, event_pub_, structure_pub_;
   std::vector<ros::Subscriber> subs_;
