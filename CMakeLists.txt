@@ -555,3 +555,54 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_harvest_sim ${PROJECT_NAME}_generate_messages_cpp boll_detector
     drive_bridge fake_hardware harvest localization manipulator_bridge navigation wheel_odometry)
 endif()
+
+# ---------------------------------------------------------------- Jetson bring-up (issue 17)
+# gps: gpsd's JSON reports -> NavSatFix-like fixes, the gpsd socket client (ROS-free)
+add_library(${PROJECT_NAME}_gps
+  src/gps/gpsd_client.cpp
+  src/gps/gpsd_reports.cpp
+  src/gps/json.cpp
+)
+target_link_libraries(${PROJECT_NAME}_gps ${PROJECT_NAME}_common)
+
+# preflight: the pre-flight checks and their table (ROS-free)
+add_library(${PROJECT_NAME}_preflight
+  src/preflight/preflight.cpp
+)
+target_link_libraries(${PROJECT_NAME}_preflight ${PROJECT_NAME}_common)
+
+add_executable(gps_node src/nodes/gps_node.cpp)
+target_link_libraries(gps_node ${PROJECT_NAME}_gps ${catkin_LIBRARIES})
+
+add_executable(preflight src/nodes/preflight_node.cpp)
+target_link_libraries(preflight ${PROJECT_NAME}_preflight ${PROJECT_NAME}_control ${catkin_LIBRARIES})
+add_dependencies(preflight ${PROJECT_NAME}_generate_messages_cpp)
+
+install(TARGETS ${PROJECT_NAME}_gps ${PROJECT_NAME}_preflight
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
+)
+install(TARGETS gps_node preflight RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(PROGRAMS scripts/check-drivers scripts/install-service
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_gps test/unit/test_gps.cpp)
+  target_link_libraries(test_gps ${PROJECT_NAME}_gps GTest::gtest_main)
+
+  catkin_add_gtest(test_preflight test/unit/test_preflight.cpp)
+  target_link_libraries(test_preflight ${PROJECT_NAME}_preflight GTest::gtest_main)
+
+  catkin_add_gtest(test_install_service test/unit/test_install_service.cpp)
+  target_link_libraries(test_install_service GTest::gtest_main)
+  target_compile_definitions(test_install_service PRIVATE COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+  # config/gps.yaml and config/preflight.yaml in the every-config test
+  target_link_libraries(test_configs ${PROJECT_NAME}_gps ${PROJECT_NAME}_preflight)
+
+  # gps_node against the real gpsd reading a pty fed with NMEA logs (Debian gpsd, no gpsfake).
+  add_rostest(test/rostest/gps_gpsd.test DEPENDENCIES gps_node)
+  # rover.launch with nothing attached: the pre-flight table names every missing part.
+  add_rostest(test/rostest/preflight_bare.test DEPENDENCIES preflight drive_bridge manipulator_bridge gps_node harvest)
+endif()

@@ -6,7 +6,12 @@
      boll_detector runs the field model (detector_config, default config/boll_detector_field.yaml);
      detector_config:=$(find cotton_rover)/config/boll_detector.yaml runs the shipped fast model,
      model:=PREFIX any darknet model.  backend:=cuda runs it on the Jetson's GPU (an OpenCV built
-     with CUDA; target cuda unless target:=cuda_fp16 is given). -->
+     with CUDA; target cuda unless target:=cuda_fp16 is given).
+     Sensors (launch/include/sensors.launch, docs/jetson.md): gps_node on gpsd (gps_device,
+     gps_baud); the IMUs and the stereo pair from any driver, named by imu1_topic ... right_info_topic
+     (our consumers are remapped onto them), or started here with imu_driver:=phidgets /
+     camera_driver:=zed.  preflight (launch/include/preflight.launch) checks the rover first and
+     the harvest refuses ~start until it passes; preflight:=false skips it for bench tests. -->
 <launch>
   <arg name="rviz" default="false" doc="start rviz (needs a display)"/>
   <arg name="drive_port" default="/dev/ttyACM0" doc="serial port of the drive controller"/>
@@ -19,6 +24,55 @@
   <arg name="dnn_target" default="" doc="older name of target"/>
   <arg name="backend" default="$(arg dnn_backend)" doc="OpenCV DNN backend for boll_detector (default | opencv | cuda: a Jetson OpenCV with CUDA); empty = the detector_config's"/>
   <arg name="target" default="$(arg dnn_target)" doc="OpenCV DNN target for boll_detector (cpu | cuda | cuda_fp16); empty = cuda with backend:=cuda, else the detector_config's"/>
+
+  <arg name="preflight" default="true" doc="run the pre-flight check; the harvest waits for it (false: bench tests)"/>
+  <arg name="preflight_window" default="5.0" doc="pre-flight observation window [s]"/>
+  <arg name="gps" default="true" doc="run gps_node on gpsd"/>
+  <arg name="gps_device" default="any" doc="GPS receiver device gpsd reads (e.g. /dev/ttyUSB0); any = every gpsd device"/>
+  <arg name="gps_baud" default="0" doc="ask gpsd to set the receiver to this baud rate (0 = gpsd's autobaud)"/>
+  <arg name="imu_driver" default="none" doc="none (an external driver publishes imu1_topic, imu2_topic) | phidgets (two Phidget 1044)"/>
+  <arg name="imu1_serial" default="-1" doc="phidgets: serial number of the front IMU"/>
+  <arg name="imu2_serial" default="-1" doc="phidgets: serial number of the rear IMU"/>
+  <arg name="camera_driver" default="none" doc="none (an external stereo driver) | zed (zed_wrapper)"/>
+  <arg name="zed_model" default="zed" doc="zed: zed | zedm | zed2 | zed2i"/>
+  <arg name="imu1_topic" default="/imu_link1/data" doc="sensor_msgs/Imu of the front IMU"/>
+  <arg name="imu2_topic" default="/imu_link2/data" doc="sensor_msgs/Imu of the rear IMU"/>
+  <arg name="left_image_topic" default="$(eval '/zed/zed_node/left/image_rect_color' if camera_driver == 'zed' else 'camera/left/image_raw')" doc="rectified left image"/>
+  <arg name="right_image_topic" default="$(eval '/zed/zed_node/right/image_rect_color' if camera_driver == 'zed' else 'camera/right/image_raw')" doc="rectified right image"/>
+  <arg name="left_info_topic" default="$(eval '/zed/zed_node/left/camera_info' if camera_driver == 'zed' else 'camera/left/camera_info')" doc="left camera_info"/>
+  <arg name="right_info_topic" default="$(eval '/zed/zed_node/right/camera_info' if camera_driver == 'zed' else 'camera/right/camera_info')" doc="right camera_info"/>
+
+  <!-- Every consumer below reads the sensors under our names; these point them at the drivers'. -->
+  <remap from="/imu_link1/data" to="$(arg imu1_topic)"/>
+  <remap from="/imu_link2/data" to="$(arg imu2_topic)"/>
+  <remap from="camera/left/image_raw" to="$(arg left_image_topic)"/>
+  <remap from="camera/right/image_raw" to="$(arg right_image_topic)"/>
+  <remap from="camera/left/camera_info" to="$(arg left_info_topic)"/>
+  <remap from="camera/right/camera_info" to="$(arg right_info_topic)"/>
+
+  <include if="$(arg preflight)" file="$(find cotton_rover)/launch/include/preflight.launch">
+    <arg name="window" value="$(arg preflight_window)"/>
+    <arg name="harvest" value="$(arg harvest)"/>
+    <arg name="camera_frames" value="$(eval 'zed' if camera_driver == 'zed' else 'ours')"/>
+    <arg name="imu1_topic" value="$(arg imu1_topic)"/>
+    <arg name="imu2_topic" value="$(arg imu2_topic)"/>
+    <arg name="left_image_topic" value="$(arg left_image_topic)"/>
+    <arg name="right_image_topic" value="$(arg right_image_topic)"/>
+    <arg name="left_info_topic" value="$(arg left_info_topic)"/>
+    <arg name="right_info_topic" value="$(arg right_info_topic)"/>
+  </include>
+  <include file="$(find cotton_rover)/launch/include/sensors.launch">
+    <arg name="gps" value="$(arg gps)"/>
+    <arg name="gps_device" value="$(arg gps_device)"/>
+    <arg name="gps_baud" value="$(arg gps_baud)"/>
+    <arg name="imu_driver" value="$(arg imu_driver)"/>
+    <arg name="imu1_serial" value="$(arg imu1_serial)"/>
+    <arg name="imu2_serial" value="$(arg imu2_serial)"/>
+    <arg name="imu1_topic" value="$(arg imu1_topic)"/>
+    <arg name="imu2_topic" value="$(arg imu2_topic)"/>
+    <arg name="camera_driver" value="$(arg camera_driver)"/>
+    <arg name="zed_model" value="$(arg zed_model)"/>
+  </include>
 
   <include file="$(find cotton_rover)/launch/include/common.launch">
     <arg name="rviz" value="$(arg rviz)"/>
@@ -55,6 +109,7 @@
     </include>
     <node pkg="cotton_rover" type="harvest" name="harvest" required="true">
       <rosparam command="load" file="$(find cotton_rover)/config/harvest.yaml"/>
+      <param name="wait_for_preflight" value="$(arg preflight)"/>
     </node>
   </group>
 </launch>

@@ -164,13 +164,14 @@ class PreflightNode {
     if (p0.hasGeodetic() && now - gps_fix_time_ < 5.0) {
       rows.push_back(cp::checkStartDistance(cp::groundDistance(gps_lat_, gps_lon_, p0.lat, p0.lon),
                                             params_.max_start_distance, "GPS to the path's first lat/lon", ""));
-    } else if (have_pose_) {
+    } else if (have_pose_ && (!params_.gps.enabled || now - gps_fix_time_ < 5.0)) {
       rows.push_back(cp::checkStartDistance(std::hypot(pose_x_ - p0.x, pose_y_ - p0.y), params_.max_start_distance,
                                             params_.pose_topic + " to the first point", ""));
     } else {
+      // Without a GPS fix the map pose is the filter's starting guess, not the rover's position.
       rows.push_back(cp::checkStartDistance(std::nullopt, params_.max_start_distance, "",
-                                            "no pose on " + params_.pose_topic +
-                                                (p0.hasGeodetic() ? " and no GPS fix" : " (the path has no lat/lon)")));
+                                            have_pose_ ? "no GPS fix: the rover's position in map is unknown"
+                                                       : "no pose on " + params_.pose_topic));
     }
   }
 

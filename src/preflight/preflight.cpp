@@ -80,7 +80,7 @@ CheckResult checkTopic(const std::string& name, const TopicCheckParams& p, const
   // Rate from the spacing of the messages when there are several, else from the window.
   const double rate = s.count >= 2 && s.last > s.first ? (s.count - 1) / (s.last - s.first) : s.count / window;
   std::string value = fmt(rate, 1) + " Hz";
-  if (s.has_header) value += ", frame '" + s.frame_id + "'";
+  if (s.has_header && p.frame_id != "any") value += ", frame '" + s.frame_id + "'";
   if (s.has_header && p.frame_id != "any" && s.frame_id != p.frame_id)
     return row(label, Level::kFail, value, "frame '" + s.frame_id + "', expected '" + p.frame_id + "'");
   if (rate < p.min_rate)
