@@ -604,5 +604,8 @@ if(CATKIN_ENABLE_TESTING)
   # gps_node against the real gpsd reading a pty fed with NMEA logs (Debian gpsd, no gpsfake).
   add_rostest(test/rostest/gps_gpsd.test DEPENDENCIES gps_node)
   # rover.launch with nothing attached: the pre-flight table names every missing part.
-  add_rostest(test/rostest/preflight_bare.test DEPENDENCIES preflight drive_bridge manipulator_bridge gps_node harvest)
+  add_rostest_gtest(test_preflight_bare test/rostest/preflight_bare.test test/rostest/test_preflight_bare.cpp)
+  target_link_libraries(test_preflight_bare ${catkin_LIBRARIES})
+  add_dependencies(test_preflight_bare ${PROJECT_NAME}_generate_messages_cpp preflight drive_bridge
+    manipulator_bridge gps_node harvest navigation localization boll_detector wheel_odometry)
 endif()
