@@ -62,7 +62,8 @@ class PreflightNode {
     });
     watch<cotton_rover::ManipulatorStatus>(nh, "manipulator", p.manipulator_status,
                                            [this](const cotton_rover::ManipulatorStatus& m) {
-                                             manip_link_ = snapshot(m.link, m.faults);
+                                             // Not homed (8) is the normal power-up state: the harvest homes first.
+                                             manip_link_ = snapshot(m.link, m.faults & ~8u);
                                            });
     subs_.push_back(nh.subscribe<sensor_msgs::TimeReference>(
         "gps/time_reference", 5, [this](const sensor_msgs::TimeReference::ConstPtr& m) {
