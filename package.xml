@@ -38,6 +38,9 @@
   <depend>yaml-cpp</depend>
 
   <exec_depend>robot_state_publisher</exec_depend>
+  <!-- gps_node reads gpsd's JSON socket; the gpsd rostest starts gpsd itself -->
+  <exec_depend>gpsd</exec_depend>
+  <test_depend>gpsd</test_depend>
 
   <test_depend>roslaunch</test_depend>
   <test_depend>rostest</test_depend>
