@@ -608,4 +608,9 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_preflight_bare ${catkin_LIBRARIES})
   add_dependencies(test_preflight_bare ${PROJECT_NAME}_generate_messages_cpp preflight drive_bridge
     manipulator_bridge gps_node harvest navigation localization boll_detector wheel_odometry)
+  # The pre-flight on the simulated rover: every check OK, then the harvest may start.
+  add_rostest_gtest(test_preflight_sim test/rostest/preflight_sim.test test/rostest/test_preflight_sim.cpp)
+  target_link_libraries(test_preflight_sim ${catkin_LIBRARIES})
+  add_dependencies(test_preflight_sim preflight drive_bridge manipulator_bridge fake_hardware harvest
+    localization wheel_odometry)
 endif()
