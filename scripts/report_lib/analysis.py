@@ -67,6 +67,26 @@ def other_events(events):
     return [e for e in events if e["type"] in keep]
 
 
+# BollTruth states (msg/BollTruth.msg)
+TRUTH_OPEN, TRUTH_PICKED, TRUTH_REACHED, TRUTH_DROPPED = 1, 2, 3, 4
+
+
+def counts_from_truth(truth_bolls):
+    """The simulator's truth as a hand count (a simulated run without counts.csv): present = open
+    in the first /ground_truth/bolls, picked / reached = of those, picked / touched (picked,
+    reached or knocked off) in the last one, as eval::pickingTable counts them; None without it."""
+    if not truth_bolls:
+        return None
+    first, last = truth_bolls[0][1], truth_bolls[-1][1]
+    present = [i for i, st in first.items() if st == TRUTH_OPEN]
+    picked = sum(1 for i in present if last.get(i) == TRUTH_PICKED)
+    reached = sum(1 for i in present if last.get(i) in (TRUTH_PICKED, TRUTH_REACHED, TRUTH_DROPPED))
+    n = len(present)
+    return {"file": "simulator truth (/ground_truth/bolls)", "rows": [{"row": "all", "present": n,
+            "picked": picked, "reached": reached}], "present": n, "picked": picked, "reached": reached,
+            "asr": picked / n if n else None, "mrr": reached / n if n else None, "mrr_rows": "all"}
+
+
 def read_counts(file):
     """counts.csv -> {"rows": [...], present, picked, reached, asr, mrr}; CountsError on bad input."""
     try:

@@ -53,6 +53,7 @@ class Collector:
         self.manip_status, self.harvest_state, self.events = [], [], []
         self.gps_fix, self.diagnostics, self.cte = [], [], []
         self.nav_paths = []
+        self.truth_bolls = []  # (t, {id: state}) of the first and the latest /ground_truth/bolls
         self.warnings = []
         self.handlers = {topic: self._pose(name) for name, topic in POSE_SOURCES}
         self.handlers.update({
@@ -60,7 +61,7 @@ class Collector:
             "/navigation/status": self._nav_status, "/manipulator/status": self._manip_status,
             "/harvest/state": self._harvest_state, "/harvest/events": self._event,
             "/gps/fix": self._fix, "/diagnostics": self._diag, "/navigation/path": self._path,
-            "/navigation/cross_track_error": self._cte,
+            "/navigation/cross_track_error": self._cte, "/ground_truth/bolls": self._truth_bolls,
         })
 
     def topics(self):
@@ -121,6 +122,13 @@ class Collector:
         pts = [(p.pose.position.x, p.pose.position.y) for p in m.poses]
         if not self.nav_paths or self.nav_paths[-1][1] != pts:
             self.nav_paths.append((t, pts))
+
+    def _truth_bolls(self, m, t):
+        states = {b.id: b.state for b in m.bolls}
+        if len(self.truth_bolls) < 2:
+            self.truth_bolls.append((t, states))
+        else:
+            self.truth_bolls[1] = (t, states)
 
     def _cte(self, m, t):
         self.cte.append((t, m.data))

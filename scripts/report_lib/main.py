@@ -165,6 +165,10 @@ def run(args):
             table2[name] = path_error.segment_table(kept, path)
             tracks[name] = kept
 
+    if hand is None:  # a simulated run: its truth is the hand count
+        hand = analysis.counts_from_truth(col.truth_bolls)
+        if hand is not None:
+            counts_file = hand["file"]
     attempts = analysis.pick_attempts(col.events)
     picking = analysis.picking(col.harvest_state, hand)
     present = set(times)

@@ -103,6 +103,16 @@ def main():
         check(spb is not None and round(spb, 2) == round(ev["seconds_per_boll"], 2),
               "s per picked boll %s (evaluation %.2f)" % (spb, ev["seconds_per_boll"]))
 
+        # --- without counts.csv a simulated run's truth (/ground_truth/bolls) is the hand count
+        os.remove(os.path.join(run_dir, "counts.csv"))
+        rep3 = os.path.join(tmp, "report_truth")
+        rc, text = run([os.path.join(REPO, "scripts/report"), run_dir, "--out", rep3])
+        h3 = (json.load(open(os.path.join(rep3, "report.json")))["picking"].get("hand") or {}) if rc == 0 else {}
+        check(rc == 0 and h3.get("present") == ev["bolls_present"] and h3.get("picked") == ev["bolls_picked"]
+              and round(100 * h3.get("mrr", -1), 1) == round(100 * ev["mrr"], 1),
+              "no counts.csv: the simulator's truth as the hand count (present %s, picked %s)"
+              % (h3.get("present"), h3.get("picked")))
+
         # --- the replayed bag has the fused pose: its report has a fused Table 2
         rep2 = os.path.join(tmp, "report_replayed")
         rc, text = run([os.path.join(REPO, "scripts/report"), outs[0], "--path",
