@@ -208,6 +208,7 @@ add_library(${PROJECT_NAME}_eval
   src/eval/error_stats.cpp
   src/eval/harvest_run.cpp
   src/eval/navigation_run.cpp
+  src/eval/navigation_summary.cpp
   src/eval/override_reader.cpp
   src/eval/picking_table.cpp
 )
@@ -383,6 +384,7 @@ if(CATKIN_ENABLE_TESTING)
     test/unit/test_sim_drive.cpp
     test/unit/test_sim_drive_controller.cpp
     test/unit/test_sim_encoders.cpp
+    test/unit/test_sim_field_effects.cpp
     test/unit/test_sim_manipulator.cpp
     test/unit/test_sim_pick.cpp
     test/unit/test_sim_scenarios.cpp

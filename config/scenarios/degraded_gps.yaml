@@ -40,6 +40,15 @@ field:
   terrain:
     amplitude: 0.02  # ground height undulation amplitude (per wave, 3 waves) (estimate) [m] default 0.02, range [0, 0.5]
     wavelength: 4  # undulation wavelength (estimate) [m] default 4, range [0.5, 100]
+  slope:
+    cross_slope: 0  # side slope across the rows, + = ground rises to the rows' left; 0 = flat (estimate) [rad] default 0, range [-0.35, 0.35]
+    drift_gain: 0  # downhill drift: v_lat = gain x |v| x sin(roll); 1 / normalised cornering stiffness [1/rad], estimate 0.15 on soft soil; 0 = off [1] default 0, range [0, 2]
+  ruts:
+    rate: 0  # ruts and clods per metre driven (Poisson); 0 = off (estimate) [1/m] default 0, range [0, 20]
+    heading_std: 0  # heading kick std per event (estimate) [rad] default 0, range [0, 0.3]
+    lateral_std: 0  # lateral shift std per event (estimate) [m] default 0, range [0, 0.3]
+    length: 0.3  # distance over which one kick is spread (estimate) [m] default 0.3, range [0.02, 5]
+  row_slip_std: 0  # each row's slip_longitudinal = the zone's + N(0, std), drawn per row from the seed; 0 = off (estimate) [1] default 0, range [0, 0.3]
 drive:
   geometry:
     front_length: 0.91  # front axle to articulation joint [m] default 0.91, range [0.1, 5]
@@ -56,6 +65,8 @@ drive:
   speed_time_constant: 0.5  # lag of wheel speed behind pump flow (estimate) [s] default 0.5, range [0.01, 10]
   articulation_rate: 0.15  # articulation swing rate with a relay on, at max rpm; scales with rpm (estimate) [rad/s] default 0.15, range [0.005, 2]
   articulation_drift: 0  # articulation creep with both relays off (estimate: 0, the valve holds) [rad/s] default 0, range [-0.1, 0.1]
+  relay_delay: 0.15  # transport delay from a relay switching to the cylinder moving or stopping: relay pull-in, DCV spool shift, pressure build-up in the hoses (estimate 0.15; 0 = none) [s] default 0, range [0, 2]
+  pot_time_constant: 0.05  # first-order lag of the articulation pot reading: linkage compliance and the ADC's RC filter (estimate 0.05; 0 = none) [s] default 0, range [0, 2]
   encoders:
     pulses_per_rev: 1024  # encoder pulses per wheel revolution, counted 4x (paper: 1024) [pulses/rev] default 1024, range [1, 100000]
     wheel_circumference: 1.9151  # front tyre rolling circumference (paper: 1.9151) [m] default 1.9151, range [0.1, 10]
@@ -71,6 +82,9 @@ drive_controller:
   watchdog_timeout: 0.25  # safe state without a valid command for this long; 0 = off (DriveCommand.msg: 0.25) [s] default 0.25, range [0, 10]
   articulation_on_error: 0.035  # articulation error that switches a relay on (hysteresis, estimate) [rad] default 0.035, range [0, 0.5]
   articulation_off_error: 0.01  # articulation error within which the relay switches off (estimate) [rad] default 0.01, range [0, 0.5]
+  min_off_time: 0.1  # relays stay off this long before switching on again (firmware/common: 0.1; 0 = none) [s] default 0, range [0, 2]
+  articulation_queue: 0  # targets arriving faster than the machine reacts: 0 = the newest replaces the old (firmware/common DriveCore); N = the paper's firmware (estimate): each new target queued (up to N, further ones lost) and worked on for articulation_move_time before the next [targets] default 0, range [0, 1000]
+  articulation_move_time: 0.25  # with articulation_queue > 0: time each queued target is worked on (a relay cycle of the paper's firmware, estimate 0.25) [s] default 0.25, range [0.01, 10]
   max_articulation: 0.7853981634  # articulation target clamp (paper: 45 deg) [rad] default 0.7853981634, range [0.01, 1.4]
   pot_centre_counts: 512  # firmware's pot calibration: counts at zero articulation [counts] default 512, range [0, 1023]
   pot_counts_per_rad: 300  # firmware's pot calibration gain [counts/rad] default 300, range [10, 5000]
@@ -186,6 +200,9 @@ camera:
 #   ground_zones/<i>/ground/slip_yaw [1] default 0, range [0, 0.9]
 #   gps_zones/<i>/name: text;  gps_zones/<i>/fix: rtk_fixed|rtk_float|single|none, default rtk_float
 #   gps_zones/<i>/dropout_probability [1] default 0, range [0, 1]
+#   gps_zones/<i>/multipath_std: multipath under canopy, an extra Gauss-Markov horizontal error
+#     (not in the reported covariance) [m] default 0, range [0, 10] (estimate)
+#   gps_zones/<i>/multipath_time_constant: its correlation time [s] default 5, range [0.1, 3600] (estimate)
 ground_zones:
   - name: headlands_dry_grass  # dry grass everywhere around the rows [text]
     polygon: [-8.5, -7, 26, 6]  # rectangle [x_min, y_min, x_max, y_max] in map [m]
@@ -204,7 +221,11 @@ gps_zones:
     polygon: [6, -3, 12, 3]  # rectangle [x_min, y_min, x_max, y_max] in map [m]
     fix: rtk_float  # best fix mode inside [rtk_fixed|rtk_float|single|none] default rtk_float
     dropout_probability: 0.1  # probability a fix is lost [1] default 0 (estimate)
+    multipath_std: 0  # multipath: extra correlated horizontal error std inside [m] default 0, range [0, 10] (estimate)
+    multipath_time_constant: 5  # correlation time of the multipath error [s] default 5, range [0.1, 3600] (estimate)
   - name: corner_no_fix  # no fix at all [text]
     polygon: [22, 2, 26, 6]  # rectangle [x_min, y_min, x_max, y_max] in map [m]
     fix: none  # best fix mode inside [rtk_fixed|rtk_float|single|none] default rtk_float
     dropout_probability: 1.0  # probability a fix is lost [1] default 0 (estimate)
+    multipath_std: 0  # multipath: extra correlated horizontal error std inside [m] default 0, range [0, 10] (estimate)
+    multipath_time_constant: 5  # correlation time of the multipath error [s] default 5, range [0.1, 3600] (estimate)

@@ -22,10 +22,30 @@ double swashplateDisplacement(const DriveParams& p, double position) {
 }
 
 DrivePhysics::DrivePhysics(const DriveParams& params, const common::Pose2D& start,
-                           double start_articulation)
-    : params_(params) {
+                           double start_articulation, uint64_t seed)
+    : params_(params), rut_rng_(seed, kStreamRuts) {
   state_.engine_rpm = params_.engine_idle_rpm;
   setPose(start, start_articulation);
+}
+
+void DrivePhysics::applyRuts(const Field& field, double ds, common::Pose2D& pose) {
+  const RutParams& r = field.params().ruts;
+  if (!(r.rate > 0.0) || !(ds > 0.0)) return;
+  if (next_rut_ < 0.0) next_rut_ = state_.distance - std::log(1.0 - rut_rng_.uniform()) / r.rate;
+  if (rut_left_ <= 0.0 && state_.distance >= next_rut_) {
+    // A new rut or clod: a heading kick and a lateral shift spread over `length`.
+    rut_left_ = r.length;
+    rut_yaw_per_m_ = r.heading_std * rut_rng_.normal() / r.length;
+    rut_lat_per_m_ = r.lateral_std * rut_rng_.normal() / r.length;
+    next_rut_ = state_.distance + r.length - std::log(1.0 - rut_rng_.uniform()) / r.rate;
+    ++state_.ruts;
+  }
+  if (rut_left_ <= 0.0) return;
+  const double d = std::min(ds, rut_left_);
+  rut_left_ -= d;
+  pose.yaw = common::wrapAngle(pose.yaw + rut_yaw_per_m_ * d);
+  pose.x += -std::sin(pose.yaw) * rut_lat_per_m_ * d;
+  pose.y += std::cos(pose.yaw) * rut_lat_per_m_ * d;
 }
 
 void DrivePhysics::setPose(const common::Pose2D& front, double articulation) {
@@ -33,6 +53,7 @@ void DrivePhysics::setPose(const common::Pose2D& front, double articulation) {
   state_.front = front;
   state_.articulation = clampd(finiteOr(articulation, 0.0), -lim, lim);
   state_.rear = common::rearPose(params_.geometry, state_.front, state_.articulation);
+  state_.pot_angle = state_.articulation;
 }
 
 void DrivePhysics::settle(const Field& field) {
@@ -66,17 +87,30 @@ void DrivePhysics::step(const DriveActuatorInputs& in, const Field& field, doubl
 
   // Articulation: open-centre DCV; a relay on swings the joint at a rate set by the gear pump
   // flow (engine speed); both off (or both on: spool stays centred) holds it.
-  double rate = p.articulation_drift;
+  // The valve acts on the relay state of `relay_delay` ago (pull-in, spool shift, pressure).
   s.relay_left = in.relay_left;
   s.relay_right = in.relay_right;
-  if (in.relay_left != in.relay_right) rate = (in.relay_left ? 1.0 : -1.0) * p.articulation_rate * rpm_frac;
+  const int8_t commanded = in.relay_left == in.relay_right ? 0 : (in.relay_left ? 1 : -1);
+  if (p.relay_delay > 0.0) {
+    relay_history_.emplace_back(time_, commanded);
+    while (relay_history_.size() > 1 && relay_history_[1].first <= time_ - p.relay_delay + 1e-12) {
+      relay_history_.pop_front();
+    }
+    s.valve = relay_history_.front().first <= time_ - p.relay_delay + 1e-12 ? relay_history_.front().second
+                                                                            : s.valve;
+  } else {
+    s.valve = commanded;
+  }
+  time_ += dt;
+  double rate = p.articulation_drift;
+  if (s.valve != 0) rate = s.valve * p.articulation_rate * rpm_frac;
   const double lim = p.geometry.max_articulation;
   const double gamma0 = s.articulation;
   const double gamma1 = clampd(gamma0 + rate * dt, -lim, lim);
   s.articulation_rate = (gamma1 - gamma0) / dt;
 
-  // Ground: slip from the zone under the front axle.
-  const GroundParams& ground = field.groundAt(s.front.x, s.front.y);
+  // Ground: slip from the zone (and row) under the front axle.
+  const GroundParams ground = field.tractionAt(s.front.x, s.front.y);
   s.slip_longitudinal = ground.slip_longitudinal;
   const double v = s.wheel_speed * (1.0 - ground.slip_longitudinal);
 
@@ -89,20 +123,28 @@ void DrivePhysics::step(const DriveActuatorInputs& in, const Field& field, doubl
     dyaw *= (1.0 - ground.slip_yaw);
   }
   const double yaw_rate = dyaw / dt;
-  const double v_lat = -ground.slip_lateral * v * yaw_rate;  // outward skid
+  // Outward skid in turns, plus the downhill drift on a side slope (a tyre slip angle).
+  const double drift = -field.params().slope.drift_gain * std::fabs(v) * std::sin(s.roll);
+  const double v_lat = -ground.slip_lateral * v * yaw_rate + drift;
+  s.drift_speed = drift;
   if (v_lat != 0.0) {
     const double yaw_mid = before.yaw + 0.5 * dyaw;
     next.x += -std::sin(yaw_mid) * v_lat * dt;
     next.y += std::cos(yaw_mid) * v_lat * dt;
   }
+  applyRuts(field, std::hypot(next.x - before.x, next.y - before.y), next);
   s.front = next;
   s.articulation = gamma1;
+  if (p.pot_time_constant > 0.0)
+    s.pot_angle += (gamma1 - s.pot_angle) * (1.0 - std::exp(-dt / p.pot_time_constant));
+  else
+    s.pot_angle = gamma1;
   const common::Pose2D rear_before = s.rear;
   s.rear = common::rearPose(p.geometry, s.front, s.articulation);
   s.rear_yaw_rate = common::wrapAngle(s.rear.yaw - rear_before.yaw) / dt;
   s.ground_speed = v;
   s.lateral_speed = v_lat;
-  s.yaw_rate = yaw_rate;
+  s.yaw_rate = common::wrapAngle(next.yaw - before.yaw) / dt;  // ruts included: the gyros see them
   s.distance += std::hypot(next.x - before.x, next.y - before.y);
 
   // Wheels turn with the hydraulic motors: surface speed at each front wheel.
@@ -138,7 +180,7 @@ int32_t DrivePhysics::encoderTicksRight() const {
 
 int DrivePhysics::potCounts(Rng& rng) const {
   const PotParams& pot = params_.pot;
-  const double counts = pot.centre_counts + (state_.articulation + pot.bias) * pot.counts_per_rad +
+  const double counts = pot.centre_counts + (state_.pot_angle + pot.bias) * pot.counts_per_rad +
                         pot.noise_counts * rng.normal();
   return static_cast<int>(clampd(std::round(counts), 0.0, 1023.0));
 }

@@ -27,6 +27,24 @@ void DriveControllerModel::command(const DriveCommandInput& cmd, int64_t now_ns)
   if (stalled_ && std::fabs(c.articulation - cmd_.articulation) > params_.articulation_on_error)
     stalled_ = false;  // a new target clears the stall latch
   if (!c.enable) stalled_ = false;
+  if (params_.articulation_queue > 0) {
+    // The paper's firmware (estimate): a target that differs from the last one received is a new
+    // move and waits its turn; repeats (keep-alives) only refresh the watchdog.
+    if (!have_cmd_ && queue_.empty()) {
+      active_target_ = c.articulation;
+      active_since_ns_ = now_ns;
+    } else if (c.articulation != last_received_) {
+      if (static_cast<int>(queue_.size()) < params_.articulation_queue) queue_.push_back(c.articulation);
+      else ++queue_lost_;
+    }
+    last_received_ = c.articulation;
+    if (!c.enable) {
+      queue_.clear();
+      active_target_ = c.articulation;
+    }
+  } else {
+    active_target_ = c.articulation;
+  }
   cmd_ = c;
   have_cmd_ = true;
   bad_cmd_ = false;
@@ -48,18 +66,27 @@ DriveActuatorInputs DriveControllerModel::update(int64_t now_ns, int pot_counts,
 
   const bool active = have_cmd_ && !watchdog && cmd_.enable && !estop_ && !bad_cmd_;
   DriveActuatorInputs out;
+  if (p.articulation_queue > 0 && !queue_.empty() &&
+      now_ns - active_since_ns_ >= static_cast<int64_t>(p.articulation_move_time * 1e9)) {
+    active_target_ = queue_.front();
+    queue_.pop_front();
+    active_since_ns_ = now_ns;
+  }
   if (active) {
     out.throttle = cmd_.throttle;
     out.swashplate = cmd_.swashplate;
-    // Bang-bang articulation with hysteresis on the pot reading.
-    const double err = cmd_.articulation - angle;
+    // Bang-bang articulation with hysteresis on the pot reading, and a minimum off time.
+    const double err = active_target_ - angle;
+    const int8_t before = relay_;
     if (relay_ == 0) {
-      if (err > p.articulation_on_error) relay_ = 1;
-      else if (err < -p.articulation_on_error) relay_ = -1;
+      const bool settled = relay_off_ns_ < 0 || now_ns - relay_off_ns_ >= static_cast<int64_t>(p.min_off_time * 1e9);
+      if (settled && err > p.articulation_on_error) relay_ = 1;
+      else if (settled && err < -p.articulation_on_error) relay_ = -1;
     } else if ((relay_ > 0 && err < p.articulation_off_error) ||
                (relay_ < 0 && err > -p.articulation_off_error)) {
       relay_ = 0;
     }
+    if (before != 0 && relay_ == 0) relay_off_ns_ = now_ns;
     // Stall check: a relay on must move the angle.
     if (relay_ == 0 || std::fabs(angle - stall_ref_angle_) > p.stall_min_change) {
       stall_ref_angle_ = angle;
@@ -97,7 +124,7 @@ DriveActuatorInputs DriveControllerModel::update(int64_t now_ns, int pot_counts,
   status_.encoder_right_ticks = ticks_right;
   status_.speed = speed;
   status_.articulation = angle;
-  status_.articulation_target = active ? cmd_.articulation : angle;
+  status_.articulation_target = active ? active_target_ : angle;
   status_.articulation_relay = relay_;
   status_.throttle = out.throttle;
   status_.swashplate = out.swashplate;

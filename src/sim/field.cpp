@@ -75,6 +75,10 @@ Eigen::Vector2d Field::rowEnd(int i) const {
 void Field::generate(uint64_t seed) {
   Rng rng(seed, kStreamField);
   const FieldParams& p = params_;
+  // Per-row slip offsets from their own stream: the crop stays the same whatever the std.
+  Rng row_rng(seed, kStreamTerrain);
+  row_slip_.assign(static_cast<size_t>(std::max(0, p.row_count)), 0.0);
+  for (auto& s : row_slip_) s = p.row_slip_std * row_rng.normal();
   // Terrain waves: three plane waves with seeded directions and phases.
   for (int i = 0; i < 3; ++i) {
     const double dir = rng.uniform(0.0, 2.0 * M_PI);
@@ -151,6 +155,23 @@ const GroundParams& Field::groundAt(double x, double y) const {
   return params_.ground;
 }
 
+int Field::rowAt(double x, double y) const {
+  if (params_.row_count <= 0) return -1;
+  const Eigen::Vector2d d = Eigen::Vector2d(x, y) - rowStart(0);
+  const double along = d.dot(rowDirection());
+  if (along < 0.0 || along > params_.row_length) return -1;
+  const int i = static_cast<int>(std::lround(-d.dot(rowLeft()) / params_.row_spacing));
+  return i >= 0 && i < params_.row_count ? i : -1;
+}
+
+GroundParams Field::tractionAt(double x, double y) const {
+  GroundParams g = groundAt(x, y);
+  const int r = rowAt(x, y);
+  if (r >= 0 && static_cast<size_t>(r) < row_slip_.size())
+    g.slip_longitudinal = std::min(0.9, std::max(0.0, g.slip_longitudinal + row_slip_[r]));
+  return g;
+}
+
 std::string Field::groundZoneName(double x, double y) const {
   for (auto it = ground_zones_.rbegin(); it != ground_zones_.rend(); ++it)
     if (insidePolygon(it->polygon, x, y)) return it->name;
@@ -166,14 +187,21 @@ const GpsZone* Field::gpsZoneAt(double x, double y) const {
 double Field::height(double x, double y) const {
   double h = 0.0;
   for (int i = 0; i < 3; ++i) h += std::sin(wave_k_[i].x() * x + wave_k_[i].y() * y + wave_phase_[i]);
-  return params_.terrain.amplitude * h;
+  h *= params_.terrain.amplitude;
+  if (params_.slope.cross_slope != 0.0) {
+    const Eigen::Vector2d d = Eigen::Vector2d(x, y) - rowStart(0);
+    h += std::tan(params_.slope.cross_slope) * d.dot(rowLeft());
+  }
+  return h;
 }
 
 Eigen::Vector2d Field::heightGradient(double x, double y) const {
   Eigen::Vector2d g = Eigen::Vector2d::Zero();
   for (int i = 0; i < 3; ++i)
     g += wave_k_[i] * std::cos(wave_k_[i].x() * x + wave_k_[i].y() * y + wave_phase_[i]);
-  return params_.terrain.amplitude * g;
+  g *= params_.terrain.amplitude;
+  if (params_.slope.cross_slope != 0.0) g += std::tan(params_.slope.cross_slope) * rowLeft();
+  return g;
 }
 
 void Field::attitude(double x, double y, double yaw, double& roll, double& pitch) const {

@@ -109,8 +109,9 @@ const char* fixModeName(FixMode m) {
 }
 
 GpsModel::GpsModel(const GpsParams& params, const GeodeticFrame& frame, bool noise, uint64_t seed)
-    : params_(params), frame_(frame), noise_(noise), rng_(seed, kStreamGps) {
+    : params_(params), frame_(frame), noise_(noise), rng_(seed, kStreamGps), multipath_rng_(seed, kStreamMultipath) {
   if (noise_) for (int i = 0; i < 3; ++i) unit_error_[i] = rng_.normal();
+  if (noise_) for (int i = 0; i < 2; ++i) multipath_unit_[i] = multipath_rng_.normal();
 }
 
 double GpsModel::horizontalStd(FixMode mode) const {
@@ -122,10 +123,17 @@ double GpsModel::horizontalStd(FixMode mode) const {
 }
 
 bool GpsModel::sample(int64_t stamp_ns, const Eigen::Vector3d& antenna_enu, FixMode mode,
-                      double dropout_probability, GpsSample& out) {
-  // The error process runs whether or not a fix is delivered, so dropouts do not reset it.
+                      double dropout_probability, GpsSample& out, double multipath_std,
+                      double multipath_tau) {
+  // The error processes run whether or not a fix is delivered, so dropouts do not reset them.
+  const double dt = last_ns_ >= 0 ? (stamp_ns - last_ns_) * 1e-9 : 0.0;
+  if (noise_ && multipath_std > 0.0) {
+    // Drawn only when some zone has multipath, so scenarios without it keep their noise.
+    const double a = multipath_tau > 0.0 ? std::exp(-dt / multipath_tau) : 0.0;
+    const double b = std::sqrt(std::max(0.0, 1.0 - a * a));
+    for (int i = 0; i < 2; ++i) multipath_unit_[i] = a * multipath_unit_[i] + b * multipath_rng_.normal();
+  }
   if (noise_) {
-    const double dt = last_ns_ >= 0 ? (stamp_ns - last_ns_) * 1e-9 : 0.0;
     const double tau = params_.error_time_constant;
     const double a = tau > 0.0 ? std::exp(-dt / tau) : 0.0;
     const double b = std::sqrt(std::max(0.0, 1.0 - a * a));
@@ -138,6 +146,10 @@ bool GpsModel::sample(int64_t stamp_ns, const Eigen::Vector3d& antenna_enu, FixM
   const double sv = sh * params_.vertical_factor;
   Eigen::Vector3d err = Eigen::Vector3d::Zero();
   if (noise_) err = Eigen::Vector3d(sh * unit_error_.x(), sh * unit_error_.y(), sv * unit_error_.z());
+  if (noise_ && multipath_std > 0.0) {
+    err.x() += multipath_std * multipath_unit_.x();
+    err.y() += multipath_std * multipath_unit_.y();
+  }
   out = GpsSample();
   out.stamp_ns = stamp_ns;
   out.frame_id = params_.frame_id;
@@ -146,6 +158,7 @@ bool GpsModel::sample(int64_t stamp_ns, const Eigen::Vector3d& antenna_enu, FixM
   out.truth_enu = antenna_enu;
   out.enu = antenna_enu + err;
   frame_.toGeodetic(out.enu, out.latitude, out.longitude, out.altitude);
+  // The receiver does not know its multipath error: the reported covariance leaves it out.
   const double ch = params_.covariance_scale * std::max(1e-6, sh * sh);
   diag(out.position_covariance, ch, ch, params_.covariance_scale * std::max(1e-6, sv * sv));
   return true;

@@ -92,7 +92,8 @@ World::World(const WorldParams& params) : params_(params), pot_rng_(static_cast<
   step_ns_ = std::max<int64_t>(1, static_cast<int64_t>(std::llround(params_.step * 1e9)));
   field_ = std::make_unique<Field>(params_.field, params_.ground_zones, params_.gps_zones, seed);
   geo_ = std::make_unique<GeodeticFrame>(params_.field.latitude, params_.field.longitude, params_.field.altitude);
-  drive_ = std::make_unique<DrivePhysics>(params_.drive, poseFrom(params_.start_pose), params_.start_articulation);
+  drive_ = std::make_unique<DrivePhysics>(params_.drive, poseFrom(params_.start_pose), params_.start_articulation,
+                                          seed);
   drive_ctrl_ = std::make_unique<DriveControllerModel>(params_.drive_controller);
   manip_ = std::make_unique<ManipulatorPhysics>(params_.manipulator);
   manip_ctrl_ = std::make_unique<ManipulatorControllerModel>(params_.manipulator);
@@ -214,12 +215,15 @@ void World::sampleSensors() {
                                                                   params_.gps.position[2]);
     FixMode mode = fixModeFromString(params_.gps.fix);
     double dropout = params_.gps.dropout_probability;
+    double multipath = 0.0, multipath_tau = 1.0;
     if (const GpsZone* z = field_->gpsZoneAt(s.front.x, s.front.y)) {
       mode = std::max(mode, fixModeFromString(z->fix));
       dropout = std::max(dropout, z->dropout_probability);
+      multipath = z->multipath_std;
+      multipath_tau = z->multipath_time_constant;
     }
     GpsSample g;
-    if (gps_->sample(t, antenna, mode, dropout, g)) pushBounded(gps_q_, std::move(g), 10000);
+    if (gps_->sample(t, antenna, mode, dropout, g, multipath, multipath_tau)) pushBounded(gps_q_, std::move(g), 10000);
   }
   if (due(t, next_dstat_ns_, params_.drive_status_rate)) {
     DriveControllerStatus st = drive_ctrl_->status();
@@ -262,9 +266,13 @@ RoverTruth World::truth() const {
   t.encoder_right_ticks = drive_->encoderTicksRight();
   t.ground_zone = field_->groundZoneName(t.drive.front.x, t.drive.front.y);
   FixMode mode = fixModeFromString(params_.gps.fix);
-  if (const GpsZone* z = field_->gpsZoneAt(t.drive.front.x, t.drive.front.y))
+  double dropout = params_.gps.dropout_probability;
+  if (const GpsZone* z = field_->gpsZoneAt(t.drive.front.x, t.drive.front.y)) {
     mode = std::max(mode, fixModeFromString(z->fix));
+    dropout = std::max(dropout, z->dropout_probability);
+  }
   t.gps_fix = mode;
+  t.gps_outage = !params_.gps.enabled || mode == FixMode::kNone || dropout >= 1.0;
   return t;
 }
 

@@ -19,7 +19,7 @@ struct Hash {
   void vec(const Eigen::Vector3d& v) { bytes(v.data(), 3 * sizeof(double)); }
 };
 
-uint64_t runScenario(int seed) {
+uint64_t runScenario(int seed, bool push_back = false) {
   WorldParams wp;
   wp.seed = seed;
   wp.camera.width = 320;
@@ -41,6 +41,19 @@ uint64_t runScenario(int seed) {
   fl.dropout_probability = 0.2;
   wp.gps_zones = {fl};
   wp.start_pose = {-1.0, 0.0, 0.0};
+  if (push_back) {  // issue 16's fields that push back and the slow hydraulics, all on
+    wp.field.slope.cross_slope = 0.05;
+    wp.field.slope.drift_gain = 0.15;
+    wp.field.ruts.rate = 1.0;
+    wp.field.ruts.heading_std = 0.02;
+    wp.field.ruts.lateral_std = 0.02;
+    wp.field.row_slip_std = 0.03;
+    wp.gps_zones[0].multipath_std = 0.1;
+    wp.drive.relay_delay = 0.15;
+    wp.drive.pot_time_constant = 0.05;
+    wp.drive_controller.min_off_time = 0.1;
+    wp.drive_controller.articulation_queue = 8;
+  }
   World w(wp);
   Hash h;
   ManipulatorCommandInput home;
@@ -96,4 +109,11 @@ TEST(Determinism, SameSeedReplaysBitIdentically) {
   const uint64_t b = runScenario(42);
   EXPECT_EQ(a, b);
   EXPECT_NE(a, runScenario(43));
+}
+
+TEST(Determinism, FieldsThatPushBackReplayWithTheSeed) {
+  const uint64_t a = runScenario(42, true);
+  EXPECT_EQ(a, runScenario(42, true));
+  EXPECT_NE(a, runScenario(43, true));
+  EXPECT_NE(a, runScenario(42, false));
 }

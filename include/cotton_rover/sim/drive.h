@@ -6,6 +6,8 @@
 /// emulator of the real firmware produces those inputs; the physics never sees a DriveCommand.
 
 #include <cstdint>
+#include <deque>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -68,6 +70,8 @@ struct DriveParams {
   double speed_time_constant = 0.5;     ///< [s] estimate
   double articulation_rate = 0.15;      ///< [rad/s] at max rpm (estimate, 0.45 cc/rev pump)
   double articulation_drift = 0.0;      ///< [rad/s] creep with both relays off (estimate 0)
+  double relay_delay = 0.0;             ///< [s] relay switch -> cylinder flow (transport delay)
+  double pot_time_constant = 0.0;       ///< [s] lag of the articulation angle sensor
   EncoderParams encoders;
   PotParams pot;
 
@@ -95,6 +99,12 @@ struct DriveParams {
              "articulation swing rate with a relay on, at max rpm; scales with rpm (estimate)");
     v.number("articulation_drift", articulation_drift, -0.1, 0.1, "rad/s",
              "articulation creep with both relays off (estimate: 0, the valve holds)");
+    v.number("relay_delay", relay_delay, 0.0, 2.0, "s",
+             "transport delay from a relay switching to the cylinder moving or stopping: relay "
+             "pull-in, DCV spool shift, pressure build-up in the hoses (estimate 0.15; 0 = none)");
+    v.number("pot_time_constant", pot_time_constant, 0.0, 2.0, "s",
+             "first-order lag of the articulation pot reading: linkage compliance and the ADC's "
+             "RC filter (estimate 0.05; 0 = none)");
     v.group("encoders", encoders);
     v.group("pot", pot);
   }
@@ -130,14 +140,20 @@ struct DriveState {
   double wheel_travel_right = 0.0;  ///< front right [m]
   double distance = 0.0;            ///< cumulative path length of base_link [m]
   double slip_longitudinal = 0.0;   ///< slip applied in the last step
-  bool relay_left = false, relay_right = false;
+  double pot_angle = 0.0;           ///< articulation as the (lagging) pot sees it [rad]
+  double drift_speed = 0.0;         ///< downhill drift to the left of base_link [m/s]
+  int ruts = 0;                     ///< rut / clod events so far
+  bool relay_left = false, relay_right = false;  ///< relays as commanded
+  int8_t valve = 0;                 ///< valve state after the relay delay: +1 left, -1 right
   double throttle = 0.0;
 };
 
 /// Hydrostatic drive + articulation physics.  No wall clock, no randomness except the pot noise.
 class DrivePhysics {
  public:
-  DrivePhysics(const DriveParams& params, const common::Pose2D& start, double start_articulation);
+  /// `seed` draws the ruts and clods (field/ruts).
+  DrivePhysics(const DriveParams& params, const common::Pose2D& start, double start_articulation,
+               uint64_t seed = 1);
 
   /// Advance by dt [s] with the given raw inputs over the field's ground.
   void step(const DriveActuatorInputs& in, const Field& field, double dt);
@@ -157,8 +173,17 @@ class DrivePhysics {
   void settle(const Field& field);
 
  private:
+  void applyRuts(const Field& field, double ds, common::Pose2D& pose);
+
   DriveParams params_;
   DriveState state_;
+  double time_ = 0.0;
+  std::deque<std::pair<double, int8_t>> relay_history_;  ///< (time, commanded valve direction)
+  Rng rut_rng_;
+  double next_rut_ = -1.0;       ///< distance at which the next rut starts [m]; < 0 = not drawn
+  double rut_left_ = 0.0;        ///< distance still to apply of the active rut [m]
+  double rut_yaw_per_m_ = 0.0;   ///< [rad/m]
+  double rut_lat_per_m_ = 0.0;   ///< [m/m]
 };
 
 /// Displacement fraction -1..1 for a swashplate servo position [m] (dead band applied).

@@ -35,6 +35,9 @@ struct DriveControllerParams {
   double watchdog_timeout = 0.25;          ///< [s] (DriveCommand.msg)
   double articulation_on_error = 0.035;    ///< [rad] relay switches on beyond this error
   double articulation_off_error = 0.01;    ///< [rad] relay switches off within this error
+  double min_off_time = 0.0;               ///< [s] relays stay off this long before switching on
+  int articulation_queue = 0;              ///< 0 = latest target wins; N = FIFO of N targets
+  double articulation_move_time = 0.25;    ///< [s] each queued target is held this long
   double max_articulation = 0.7853981633974483;  ///< [rad] target clamp
   double pot_centre_counts = 512.0;        ///< firmware's pot calibration
   double pot_counts_per_rad = 300.0;
@@ -55,6 +58,16 @@ struct DriveControllerParams {
              "articulation error that switches a relay on (hysteresis, estimate)");
     v.number("articulation_off_error", articulation_off_error, 0.0, 0.5, "rad",
              "articulation error within which the relay switches off (estimate)");
+    v.number("min_off_time", min_off_time, 0.0, 2.0, "s",
+             "relays stay off this long before switching on again (firmware/common: 0.1; 0 = none)");
+    v.integer("articulation_queue", articulation_queue, 0, 1000, "targets",
+              "what the firmware does with targets arriving faster than the machine reacts: 0 = "
+              "the newest replaces the old (firmware/common DriveCore); N = the paper's firmware "
+              "(estimate): each new target is queued (up to N, further ones lost) and executed "
+              "for articulation_move_time before the next");
+    v.number("articulation_move_time", articulation_move_time, 0.01, 10.0, "s",
+             "with articulation_queue > 0: time each queued target is worked on (a relay cycle "
+             "of the paper's firmware, estimate 0.25)");
     v.number("max_articulation", max_articulation, 0.01, 1.4, "rad",
              "articulation target clamp (paper: 45 deg)");
     v.number("pot_centre_counts", pot_centre_counts, 0.0, 1023.0, "counts",
@@ -116,6 +129,9 @@ class DriveControllerModel {
   const DriveActuatorInputs& outputs() const { return out_; }
   DriveControllerStatus status() const { return status_; }
   int64_t periodNs() const;
+  /// Queue mode: targets waiting, and targets lost because the queue was full.
+  size_t queuedTargets() const { return queue_.size(); }
+  size_t lostTargets() const { return queue_lost_; }
 
  private:
   DriveControllerParams params_;
@@ -125,6 +141,12 @@ class DriveControllerModel {
   bool estop_ = false;
   int64_t last_cmd_ns_ = 0;
   int8_t relay_ = 0;
+  int64_t relay_off_ns_ = -1;                ///< when the relays last switched off
+  std::deque<double> queue_;                 ///< queued articulation targets (articulation_queue)
+  double active_target_ = 0.0;               ///< target being worked on
+  double last_received_ = 0.0;               ///< last target received (queue mode)
+  int64_t active_since_ns_ = 0;
+  size_t queue_lost_ = 0;
   bool stalled_ = false;
   double stall_ref_angle_ = 0.0;
   int64_t stall_ref_ns_ = 0;

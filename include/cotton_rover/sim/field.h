@@ -60,6 +60,8 @@ struct GpsZone {
   std::vector<double> polygon;
   std::string fix = "rtk_float";     ///< best fix mode available inside
   double dropout_probability = 0.0;  ///< probability that a fix is not delivered
+  double multipath_std = 0.0;        ///< extra correlated horizontal error under canopy [m]
+  double multipath_time_constant = 5.0;  ///< its correlation time [s]
 
   template <class V>
   void visit(V& v) {
@@ -70,6 +72,10 @@ struct GpsZone {
            "best fix mode inside the zone");
     v.number("dropout_probability", dropout_probability, 0.0, 1.0, "1",
              "probability that a fix is lost inside the zone (estimate)");
+    v.number("multipath_std", multipath_std, 0.0, 10.0, "m",
+             "multipath under canopy: extra Gauss-Markov horizontal error std inside (estimate)");
+    v.number("multipath_time_constant", multipath_time_constant, 0.1, 3600.0, "s",
+             "correlation time of the multipath error (estimate)");
   }
   std::vector<std::string> validate() const;
 };
@@ -84,6 +90,39 @@ struct TerrainParams {
     v.number("amplitude", amplitude, 0.0, 0.5, "m",
              "ground height undulation amplitude (per wave, 3 waves) (estimate)");
     v.number("wavelength", wavelength, 0.5, 100.0, "m", "undulation wavelength (estimate)");
+  }
+};
+
+/// Side slope across the rows (a plane added to the undulation), and the downhill drift it causes.
+/// The drift is a tyre slip angle: lateral force / cornering stiffness, so the rover creeps
+/// downhill at v_lat = drift_gain x |v| x sin(roll) while it drives and holds still when standing.
+struct SlopeParams {
+  double cross_slope = 0.0;  ///< [rad] + = ground rises to the rows' left (downhill to the right)
+  double drift_gain = 0.0;   ///< [1] lateral drift per unit of |v| x sin(roll)
+
+  template <class V>
+  void visit(V& v) {
+    v.number("cross_slope", cross_slope, -0.35, 0.35, "rad",
+             "side slope across the rows, + = ground rises to the rows' left; 0 = flat (estimate)");
+    v.number("drift_gain", drift_gain, 0.0, 2.0, "1",
+             "downhill drift: v_lat = gain x |v| x sin(roll); 1 / normalised cornering stiffness "
+             "[1/rad], estimate 0.15 on soft soil; 0 = off");
+  }
+};
+
+/// Ruts and clods along the rows: short heading and lateral kicks at random distances.
+struct RutParams {
+  double rate = 0.0;           ///< events per metre driven [1/m]; 0 = off
+  double heading_std = 0.0;    ///< heading kick std per event [rad]
+  double lateral_std = 0.0;    ///< lateral shift std per event [m]
+  double length = 0.3;         ///< distance over which a kick is applied [m]
+
+  template <class V>
+  void visit(V& v) {
+    v.number("rate", rate, 0.0, 20.0, "1/m", "ruts and clods per metre driven (Poisson); 0 = off (estimate)");
+    v.number("heading_std", heading_std, 0.0, 0.3, "rad", "heading kick std per event (estimate)");
+    v.number("lateral_std", lateral_std, 0.0, 0.3, "m", "lateral shift std per event (estimate)");
+    v.number("length", length, 0.02, 5.0, "m", "distance over which one kick is spread (estimate)");
   }
 };
 
@@ -114,6 +153,9 @@ struct FieldParams {
   double boll_diameter_std = 0.01;  ///< [m]
   GroundParams ground;             ///< traction outside every zone
   TerrainParams terrain;
+  SlopeParams slope;
+  RutParams ruts;
+  double row_slip_std = 0.0;       ///< per-row offset of slip_longitudinal, std [1]
 
   template <class V>
   void visit(V& v) {
@@ -146,6 +188,11 @@ struct FieldParams {
     v.number("boll_diameter_std", boll_diameter_std, 0.0, 0.1, "m", "boll diameter std (estimate)");
     v.group("ground", ground);
     v.group("terrain", terrain);
+    v.group("slope", slope);
+    v.group("ruts", ruts);
+    v.number("row_slip_std", row_slip_std, 0.0, 0.3, "1",
+             "each row's slip_longitudinal = the zone's + N(0, std), drawn per row from the seed; "
+             "0 = off (estimate)");
   }
   std::vector<std::string> validate() const { return validateParams(*this); }
 };
@@ -222,6 +269,12 @@ class Field {
 
   /// Traction at a map point: the last listed ground zone containing it, else the default.
   const GroundParams& groundAt(double x, double y) const;
+  /// groundAt() with the row's slip offset (field/row_slip_std) when the point is on a row.
+  GroundParams tractionAt(double x, double y) const;
+  /// Index of the row whose strip (row_spacing wide, row_length long) contains the point, or -1.
+  int rowAt(double x, double y) const;
+  /// Per-row slip offsets (row_slip_std), one per row.
+  const std::vector<double>& rowSlipOffsets() const { return row_slip_; }
   /// Name of the ground zone at a point ("" = default ground).
   std::string groundZoneName(double x, double y) const;
   /// GPS zone at a point, or nullptr.
@@ -248,6 +301,7 @@ class Field {
   std::vector<Plant> plants_;
   std::vector<Leaf> leaves_;
   std::vector<Boll> bolls_;
+  std::vector<double> row_slip_;
   Eigen::Vector2d wave_k_[3];
   double wave_phase_[3] = {0, 0, 0};
 };

@@ -95,6 +95,8 @@ enum RngStream : uint64_t {
   kStreamCamera = 7,
   kStreamPick = 8,
   kStreamTerrain = 9,
+  kStreamRuts = 10,
+  kStreamMultipath = 11,
 };
 
 }  // namespace sim

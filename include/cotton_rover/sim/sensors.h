@@ -166,9 +166,12 @@ struct GpsSample {
 class GpsModel {
  public:
   GpsModel(const GpsParams& params, const GeodeticFrame& frame, bool noise, uint64_t seed);
-  /// Returns false (no sample) during a dropout or without a fix.
+  /// Returns false (no sample) during a dropout or without a fix.  `multipath_std` [m] adds a
+  /// correlated horizontal error (its own Gauss-Markov process, time constant `multipath_tau`
+  /// [s], advanced at each fix inside a multipath zone and frozen outside).
   bool sample(int64_t stamp_ns, const Eigen::Vector3d& antenna_enu, FixMode mode,
-              double dropout_probability, GpsSample& out);
+              double dropout_probability, GpsSample& out, double multipath_std = 0.0,
+              double multipath_tau = 5.0);
   double horizontalStd(FixMode mode) const;
 
  private:
@@ -177,6 +180,8 @@ class GpsModel {
   bool noise_;
   Rng rng_;
   Eigen::Vector3d unit_error_ = Eigen::Vector3d::Zero();
+  Rng multipath_rng_;
+  Eigen::Vector2d multipath_unit_ = Eigen::Vector2d::Zero();
   int64_t last_ns_ = -1;
 };
 

@@ -94,6 +94,7 @@ struct RoverTruth {
   int32_t encoder_left_ticks = 0, encoder_right_ticks = 0;
   std::string ground_zone;               ///< "" = default ground
   FixMode gps_fix = FixMode::kRtkFixed;
+  bool gps_outage = false;               ///< no fix can come here (fix none, dropout 1, GPS off)
 };
 
 /// Raw sensor readings an external drive-firmware emulator needs.
