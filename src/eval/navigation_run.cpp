@@ -208,6 +208,7 @@ RunResult runNavigation(const sim::WorldParams& world_params,
       in.speed = status.speed;
       in.odometer = nav.encoder.odometer(status.encoder_left_ticks, status.encoder_right_ticks);
       in.articulation = status.articulation;
+      in.drive_target = status.articulation_target;
       // The watchdog bit is set until the first command arrives: not a fault of the drive.
       in.drive_ok = (status.faults & ~static_cast<uint16_t>(sim::kDriveFaultWatchdog)) == 0;
       if (!std::isfinite(odometer0)) odometer0 = in.odometer;
@@ -234,6 +235,7 @@ RunResult runNavigation(const sim::WorldParams& world_params,
     row.cross_track = out.status.cross_track_error;
     row.state = control::navStateName(out.status.state);
     row.ground_zone = truth.ground_zone;
+    row.gps_outage = truth.gps_outage;
     row.pose_error = std::hypot(in.pose.x - front.x, in.pose.y - front.y);
     if (where != PathErrorTracker::Where::kNotFound) {
       row.along = e.along;

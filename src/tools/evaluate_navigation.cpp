@@ -25,6 +25,7 @@
 #include "cotton_rover/control/path.h"
 #include "cotton_rover/eval/error_stats.h"
 #include "cotton_rover/eval/navigation_run.h"
+#include "cotton_rover/eval/navigation_summary.h"
 #include "cotton_rover/eval/override_reader.h"
 #include "cotton_rover/localization/dual_filter.h"
 
@@ -39,6 +40,11 @@ using cotton_rover::tools::exists;
 using cotton_rover::tools::defaultFile;
 using cotton_rover::tools::dirName;
 using cotton_rover::tools::jsonString;
+using ev::outageStats;
+using ev::rowReversalsPer10m;
+using ev::rowStats;
+using ev::SeedSummary;
+using ev::summarise;
 
 int usage(const std::string& error) {
   if (!error.empty()) std::cerr << "evaluate navigation: " << error << "\n";
@@ -62,6 +68,8 @@ int usage(const std::string& error) {
          "              parameter filter over the simulated IMUs, encoders and RTK-GPS, as on the\n"
          "              rover); truth: on the simulator's true pose (a tuning aid)\n"
          "  --localization  localisation parameters (default config/localization.yaml)\n"
+         "  --timeout   give up after this much simulated time (default: 900 s, or 4x the path's\n"
+         "              length at cruise speed when longer)\n"
          "  --seeds N   N fields (the scenario's seed, seed+1, ...): each seed's table, then the\n"
          "              mean and the worst over the seeds per segment\n";
   return 2;
@@ -178,53 +186,6 @@ std::string jsonStats(const ev::ErrorStats& s) {
   return o.str();
 }
 
-/// Articulation direction reversals per 10 m on the rows (oscillation; 0.02 rad hysteresis).
-double rowReversalsPer10m(const ev::RunResult& r, const cc::Path& path) {
-  int reversals = 0;
-  double dist = 0.0;
-  int dir = 0;
-  double extreme = 0.0;
-  bool have = false;
-  double last_x = 0.0, last_y = 0.0;
-  for (const auto& t : r.trace) {
-    const bool on_row = t.sampled &&
-                        path.point(path.segmentAt(t.along)).segment_type == cc::SegmentType::kRow;
-    if (!on_row) {
-      have = false;
-      dir = 0;
-      continue;
-    }
-    if (have) dist += std::hypot(t.x - last_x, t.y - last_y);
-    last_x = t.x;
-    last_y = t.y;
-    if (!have) {
-      extreme = t.articulation;
-      have = true;
-      continue;
-    }
-    const double a = t.articulation;
-    if (dir == 0) {
-      if (a > extreme + 0.02) dir = 1, extreme = a;
-      else if (a < extreme - 0.02) dir = -1, extreme = a;
-    } else if (dir > 0) {
-      if (a > extreme) extreme = a;
-      else if (a < extreme - 0.02) ++reversals, dir = -1, extreme = a;
-    } else {
-      if (a < extreme) extreme = a;
-      else if (a > extreme + 0.02) ++reversals, dir = 1, extreme = a;
-    }
-  }
-  return dist > 1.0 ? 10.0 * reversals / dist : 0.0;
-}
-
-/// All row samples together (both rows).
-ev::ErrorStats rowStats(const ev::RunResult& r) {
-  std::vector<double> v;
-  for (const auto& s : r.samples)
-    if (s.segment_type == cc::SegmentType::kRow) v.push_back(s.error);
-  return ev::computeStats(v);
-}
-
 /// The conditions line of the pose the controller steered on.
 std::string poseLine(const ev::RunOptions& opt) {
   std::string line = opt.localization
@@ -281,46 +242,17 @@ void printTable2(const Setup& s, const ev::RunResult& r, const std::string& scen
               "max %.3f\n", g.mean, g.max);
   std::printf("articulation direction reversals on the rows (0.02 rad hysteresis): %.1f per "
               "10 m (relay chatter; 0 on a quiet straight)\n", rowReversalsPer10m(r, *s.path));
+  const ev::ErrorStats out = outageStats(r);
+  if (out.count > 0)
+    std::printf("while the GPS is out (no fix can come, %.1f s of counted steps): path error mean %.3f m, "
+                "max %.3f m (issue 16, gps_outage.yaml: max <= 0.15)\n",
+                out.count / s.nav.update_rate, out.mean, out.max);
   const ev::ErrorStats rows = rowStats(r);
   std::printf("\ntargets (issue 6): row mean %.3f m (<= 0.05: %s), overall max %.3f m "
               "(<= 0.25: %s)\n",
               rows.mean, rows.mean <= 0.05 ? "met" : "MISSED",
               ev::tableEntry(r.table, "overall").max,
               ev::tableEntry(r.table, "overall").max <= 0.25 ? "met" : "MISSED");
-}
-
-/// Per segment label: the mean over the seeds of each figure, and the worst (largest) of each.
-struct SeedSummary {
-  std::vector<std::string> labels;  ///< in the first seed's table order, then "rows"
-  std::map<std::string, ev::ErrorStats> mean, worst;
-};
-
-SeedSummary summarise(const std::vector<ev::RunResult>& runs) {
-  SeedSummary out;
-  std::map<std::string, int> n;
-  auto add = [&](const std::string& label, const ev::ErrorStats& st) {
-    if (!n.count(label)) out.labels.push_back(label);
-    ev::ErrorStats& m = out.mean[label];
-    ev::ErrorStats& w = out.worst[label];
-    const int k = ++n[label];
-    m.mean += (st.mean - m.mean) / k;
-    m.median += (st.median - m.median) / k;
-    m.std += (st.std - m.std) / k;
-    m.min += (st.min - m.min) / k;
-    m.max += (st.max - m.max) / k;
-    m.count += st.count;
-    w.mean = std::max(w.mean, st.mean);
-    w.median = std::max(w.median, st.median);
-    w.std = std::max(w.std, st.std);
-    w.min = std::max(w.min, st.min);
-    w.max = std::max(w.max, st.max);
-    w.count += st.count;
-  };
-  for (const auto& r : runs) {
-    for (const auto& e : r.table) add(e.label, e.stats);
-    add("rows", rowStats(r));
-  }
-  return out;
 }
 
 void printSummary(const std::vector<int>& seeds, const std::vector<ev::RunResult>& runs,
@@ -339,8 +271,12 @@ void printSummary(const std::vector<int>& seeds, const std::vector<ev::RunResult
   }
   for (size_t k = 0; k < runs.size(); ++k) {
     const ev::ErrorStats o = ev::tableEntry(runs[k].table, "overall");
-    std::printf("  seed %-6d overall mean %.3f max %.3f, rows mean %.3f; %s%s\n", seeds[k], o.mean, o.max,
-                rowStats(runs[k]).mean, runs[k].finished ? "finished" : "NOT finished: ", runs[k].finished ? "" : runs[k].message.c_str());
+    const ev::ErrorStats out = outageStats(runs[k]);
+    char outage[64] = "";
+    if (out.count > 0) std::snprintf(outage, sizeof outage, ", outage max %.3f", out.max);
+    std::printf("  seed %-6d overall mean %.3f max %.3f, rows mean %.3f%s; %s%s\n", seeds[k], o.mean, o.max,
+                rowStats(runs[k]).mean, outage, runs[k].finished ? "finished" : "NOT finished: ",
+                runs[k].finished ? "" : runs[k].message.c_str());
   }
 }
 
@@ -412,6 +348,10 @@ bool writeCsv(const std::string& file, const ev::RunResult& r) {
   return static_cast<bool>(o);
 }
 
+/// Targets the paper's drive firmware queues (estimate: 20 x 0.25 s = 5 s of commands waiting in the
+/// host's serial and rosserial buffers; with 8 the 10 Hz case only loses accuracy, see docs/steering.md).
+constexpr int kPaperQueue = 20;
+
 struct PrelimCase {
   std::string name;
   std::vector<std::string> sets;
@@ -427,11 +367,19 @@ int runPrelim(const std::string& scenario, const std::string& config,
   };
   const std::vector<Knobs> knobs = {{10, 3, 1.5}, {3, 3, 1.5}, {1, 3, 1.5},
                                     {3, 1, 1.5},  {3, 3, 0},   {10, 1, 0}};
+  // Both run on the paper's machine: its drive firmware queues the articulation targets and
+  // works on each for articulation_move_time (drive_controller/articulation_queue).
+  // (--set scenario/drive_controller/articulation_queue=... replaces it; 0 = our firmware).
+  bool queue_set = false;
+  for (const auto& b : base_sets) queue_set = queue_set || b.find("articulation_queue=") != std::string::npos;
+  const std::string machine = queue_set ? base_sets.front()
+                                        : "scenario/drive_controller/articulation_queue=" + std::to_string(kPaperQueue);
   const std::vector<std::pair<std::string, std::vector<std::string>>> variants = {
-      {"paper's controller (no prediction, no pose smoothing, constant 0.4 m/s)",
-       {"pursuit/prediction_time=0", "speed/articulation_rate_limit=false",
-        "speed/turn_speed=0.4", "pose_smoothing=0"}},
-      {"navigation.yaml as shipped (rate-aware speed profile), only rate, L and K changed", {}},
+      {"paper's controller (no prediction, no pose smoothing, constant 0.4 m/s, a target every steering update)",
+       {machine, "pursuit/prediction_time=0", "speed/articulation_rate_limit=false",
+        "speed/turn_speed=0.4", "pose_smoothing=0", "wait_for_drive=false"}},
+      {"navigation.yaml as shipped (rate-aware: waits for the drive, speed profile), only rate, L and K changed",
+       {machine}},
   };
   std::ofstream jo;
   if (!json.empty()) {
@@ -444,8 +392,11 @@ int runPrelim(const std::string& scenario, const std::string& config,
   }
   bool first_json = true;
   std::printf("preliminary experiment (paper: 10 Hz vs 3/1 Hz, L = 1 vs 3 m, K = 0 vs 1.5) on "
-              "%s; look-ahead fixed (lookahead_gain 0, base = min = max = L)\n%s\n",
-              scenario.c_str(), poseLine(opt).c_str());
+              "%s; look-ahead fixed (lookahead_gain 0, base = min = max = L)\n%s\n"
+              "the paper's machine: its drive firmware queues up to %d articulation targets and works on each "
+              "for drive_controller/articulation_move_time (scenario: relay_delay, pot_time_constant, "
+              "min_off_time as set there)\n",
+              scenario.c_str(), poseLine(opt).c_str(), kPaperQueue);
   if (!base_sets.empty()) {
     std::printf("overrides:");
     for (const auto& x : base_sets) std::printf(" %s", x.c_str());
@@ -520,6 +471,7 @@ int main(int argc, char** argv) {
   ev::RunOptions opt;
   std::string pose = "filter", localization_file = defaultFile("config/localization.yaml");
   double seeds_d = 1.0;
+  bool timeout_given = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](std::string& out) {
@@ -546,7 +498,7 @@ int main(int argc, char** argv) {
     else if (a == "--set") { ok = value(v); sets.push_back(v); }
     else if (a == "--pose-noise") ok = number(opt.pose_noise);
     else if (a == "--pose-noise-yaw") ok = number(opt.pose_noise_yaw);
-    else if (a == "--timeout") ok = number(opt.timeout) && opt.timeout > 0.0;
+    else if (a == "--timeout") ok = number(opt.timeout) && opt.timeout > 0.0 && (timeout_given = true);
     else if (a == "--pose") ok = value(pose) && (pose == "filter" || pose == "truth");
     else if (a == "--localization") ok = value(localization_file);
     else if (a == "--seeds") ok = number(seeds_d) && seeds_d >= 1.0 && seeds_d <= 1000.0 && seeds_d == std::floor(seeds_d);
@@ -591,6 +543,8 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
+  if (!timeout_given)  // long fields: four times the time at cruise speed, at least 900 s
+    opt.timeout = std::max(900.0, 4.0 * s.path->length() / std::max(0.05, s.nav.navigator.speed.cruise_speed));
   opt.keep_trace = true;
   std::vector<ev::RunResult> runs;
   std::vector<int> seeds;

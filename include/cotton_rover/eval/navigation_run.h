@@ -85,6 +85,7 @@ struct TraceRow {
   double along = 0.0;                  ///< true tracked arc length [m]
   int segment_index = 0;
   bool sampled = false;                ///< counted in the statistics
+  bool gps_outage = false;             ///< no GPS fix can come at the true position
   std::string state;                   ///< navigator state
   std::string ground_zone;             ///< simulator ground zone ("" = default)
 };
