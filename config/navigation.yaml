@@ -77,3 +77,5 @@ goal_tolerance: 0.15               # FINISHED when the closest point is this clo
 max_cross_track: 1.5               # cross-track error beyond this stops the rover (FAULT) [m], 0.1..20.0, default 1.5
 pose_smoothing: 0.5                # time constant of the steering pose's complementary filter with the encoders (prediction from the odometer and the measured articulation, pulled to each pose); 0 = off [s], 0..10, default 0
 pose_reset_distance: 0.3           # a pose this far from the smoothed one replaces it [m], 0.01..10, default 0.3
+wait_for_drive: true               # rate-aware steering: a new articulation target only once the drive reports the last one as its target (DriveStatus.articulation_target), never faster than the drive takes them [bool], default false
+drive_wait_timeout: 1.0            # with wait_for_drive: steer anyway after waiting this long for the drive [s], 0.05..10, default 1.0

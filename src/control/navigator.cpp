@@ -162,7 +162,14 @@ NavigatorOutput Navigator::update(const NavigatorInput& in) {
   double creep_swash = std::numeric_limits<double>::quiet_NaN();
 
   if (state_ == NavState::kFollowing) {
-    const bool due = in.time - last_steer_time_ >= 1.0 / params_.steering_rate - 1e-9;
+    bool due = in.time - last_steer_time_ >= 1.0 / params_.steering_rate - 1e-9;
+    // Rate-aware: hold the target until the drive has taken the last one (2 mrad: the
+    // firmware's integer milliradians), or the wait times out.
+    if (due && params_.wait_for_drive && std::isfinite(in.drive_target) &&
+        std::isfinite(last_steer_time_) &&
+        std::fabs(in.drive_target - pursuit_.lastArticulationCommand()) > 0.002 &&
+        in.time - last_steer_time_ < params_.drive_wait_timeout)
+      due = false;
     PursuitResult r;
     if (due) {
       r = pursuit_.update(pin, max_speed_);

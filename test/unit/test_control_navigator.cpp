@@ -273,3 +273,40 @@ TEST(Navigator, OffPathFaults) {
   EXPECT_EQ(o.status.state, cc::NavState::kFault);
   EXPECT_NE(o.status.message.find("off the path"), std::string::npos) << o.status.message;
 }
+
+TEST(Navigator, WaitForDriveHoldsTheTargetUntilTheDriveTookTheLastOne) {
+  cc::NavigatorParams p;
+  p.steering_rate = 10.0;
+  p.wait_for_drive = true;
+  p.drive_wait_timeout = 1.0;
+  Harness h(p);
+  ASSERT_TRUE(h.nav->setPath(paperField(h.params)).empty());
+  h.nav->follow();
+  // A drive that reports an old target: after the first update the navigator waits, then steers
+  // once a second (the timeout).
+  int updates = 0;
+  for (int i = 0; i < 200; ++i) {  // 10 s at 20 Hz
+    cc::NavigatorInput in = h.input();
+    in.drive_target = 0.5;
+    updates += h.step(in).steering_updated ? 1 : 0;
+  }
+  EXPECT_GE(updates, 10);
+  EXPECT_LE(updates, 11);
+  // A drive that takes every target at once: the configured rate; unknown target (NaN): too.
+  Harness fast(p);
+  ASSERT_TRUE(fast.nav->setPath(paperField(fast.params)).empty());
+  fast.nav->follow();
+  updates = 0;
+  for (int i = 0; i < 200; ++i) {
+    cc::NavigatorInput in = fast.input();
+    in.drive_target = fast.out.command.articulation;
+    updates += fast.step(in).steering_updated ? 1 : 0;
+  }
+  EXPECT_EQ(updates, 100);
+  Harness unknown(p);
+  ASSERT_TRUE(unknown.nav->setPath(paperField(unknown.params)).empty());
+  unknown.nav->follow();
+  updates = 0;
+  for (int i = 0; i < 200; ++i) updates += unknown.step().steering_updated ? 1 : 0;
+  EXPECT_EQ(updates, 100);
+}

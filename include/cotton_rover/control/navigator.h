@@ -54,6 +54,10 @@ struct NavigatorParams {
   /// Complementary filter of the steering pose with the encoders (PoseSmoother) [s]; 0 = off.
   double pose_smoothing = 0.0;
   double pose_reset_distance = 0.3;  ///< a pose this far from the smoothed one replaces it [m]
+  /// Rate-aware steering: a new articulation target only once the drive reports the last one
+  /// as its target (NavigatorInput::drive_target), at most `drive_wait_timeout` later.
+  bool wait_for_drive = false;
+  double drive_wait_timeout = 1.0;  ///< [s]
 
   template <class V>
   void visit(V& v) {
@@ -75,6 +79,11 @@ struct NavigatorParams {
              "time constant of the steering pose's complementary filter with the encoders; 0 = off");
     v.number("pose_reset_distance", pose_reset_distance, 0.01, 10.0, "m",
              "a pose this far from the smoothed one replaces it");
+    v.flag("wait_for_drive", wait_for_drive,
+           "send a new articulation target only when the drive reports the last one as its "
+           "target (DriveStatus.articulation_target): never faster than the drive takes them");
+    v.number("drive_wait_timeout", drive_wait_timeout, 0.05, 10.0, "s",
+             "with wait_for_drive: steer anyway after waiting this long for the drive");
   }
   std::vector<std::string> validate() const { return common::validateParams(*this); }
 };
@@ -142,6 +151,8 @@ struct NavigatorInput {
   double odometer = 0.0;      ///< cumulative signed encoder distance [m]
   double articulation = std::numeric_limits<double>::quiet_NaN();  ///< measured [rad], NaN=none
   bool drive_ok = true;       ///< drive reports motion allowed and no fault
+  /// Articulation target the drive reports it is working on [rad]; NaN = unknown (no waiting).
+  double drive_target = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// cotton_rover/DriveCommand without the header.
