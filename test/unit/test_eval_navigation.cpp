@@ -9,6 +9,7 @@
 #include "cotton_rover/control/field_path.h"
 #include "cotton_rover/eval/error_stats.h"
 #include "cotton_rover/eval/navigation_run.h"
+#include "cotton_rover/eval/navigation_summary.h"
 #include "cotton_rover/eval/override_reader.h"
 #include "cotton_rover/sim/scenario_file.h"
 
@@ -185,4 +186,31 @@ TEST(EvalRun, RefusesAnInvalidPath) {
   std::vector<cc::PathPoint> pts(2);  // duplicate points
   EXPECT_THROW(ev::runNavigation(world, nav, std::make_shared<cc::Path>(pts), ev::RunOptions()),
                std::invalid_argument);
+}
+
+TEST(NavigationSummary, OutageFiguresOnlyWhenARunMetAnOutage) {
+  ev::RunResult clear, out;
+  for (int i = 0; i < 10; ++i) {
+    ev::TraceRow t;
+    t.sampled = true;
+    t.error = 0.01 * i;
+    t.gps_outage = i >= 5 && i < 8;  // errors 0.05, 0.06, 0.07 while the GPS is out
+    out.trace.push_back(t);
+    t.gps_outage = false;
+    clear.trace.push_back(t);
+  }
+  ev::TraceRow unsampled;
+  unsampled.gps_outage = true;
+  unsampled.error = 9.0;  // before the path start: not counted
+  out.trace.push_back(unsampled);
+  const ev::ErrorStats s = ev::outageStats(out);
+  EXPECT_EQ(s.count, 3u);
+  EXPECT_NEAR(s.max, 0.07, 1e-12);
+  EXPECT_NEAR(s.mean, 0.06, 1e-12);
+  EXPECT_EQ(ev::outageStats(clear).count, 0u);
+  EXPECT_EQ(ev::summarise({clear}).mean.count("outage"), 0u);
+  const ev::SeedSummary both = ev::summarise({clear, out});
+  ASSERT_EQ(both.worst.count("outage"), 1u);
+  EXPECT_NEAR(both.worst.at("outage").max, 0.07, 1e-12);
+  EXPECT_NEAR(both.mean.at("outage").max, 0.035, 1e-12);
 }

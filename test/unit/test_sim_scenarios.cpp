@@ -113,3 +113,34 @@ TEST(Scenarios, MissingUnknownAndBadKeysAreReported) {
   EXPECT_EQ(lists.listSize("z"), 2);
   EXPECT_FALSE(lists.getString("z/2/name", n));
 }
+
+TEST(Scenarios, LongFieldHasSixLongRowsOnASlopeThatPushBack) {
+  const WorldParams p = load("long_field.yaml");
+  EXPECT_EQ(p.field.row_count, 6);
+  EXPECT_DOUBLE_EQ(p.field.row_length, 100.0);
+  EXPECT_GT(p.field.slope.cross_slope, 0.0);
+  EXPECT_GT(p.field.slope.drift_gain, 0.0);
+  EXPECT_GT(p.field.ruts.rate, 0.0);
+  EXPECT_GT(p.field.row_slip_std, 0.0);
+  ASSERT_FALSE(p.gps_zones.empty());
+  EXPECT_GT(p.gps_zones.front().multipath_std, 0.0);
+}
+
+TEST(Scenarios, GpsOutageIsTenSecondsOfRowOneAtCruiseSpeed) {
+  const WorldParams p = load("gps_outage.yaml");
+  const WorldParams paper = load("paper_field.yaml");
+  EXPECT_EQ(p.field.row_count, paper.field.row_count);
+  ASSERT_EQ(p.gps_zones.size(), 1u);
+  const GpsZone& z = p.gps_zones.front();
+  EXPECT_EQ(z.fix, "none");
+  ASSERT_EQ(z.polygon.size(), 4u);
+  EXPECT_NEAR((z.polygon[2] - z.polygon[0]) / 0.4, 10.0, 1e-9) << "10 s at the 0.40 m/s cruise speed";
+  EXPECT_NEAR(0.5 * (z.polygon[0] + z.polygon[2]), 0.5 * paper.field.row_length, 0.01) << "mid row";
+  World w(p);
+  const Eigen::Vector2d mid = w.field().rowStart(0) + w.field().rowDirection() * 9.25;
+  w.setPose(common::Pose2D{mid.x(), mid.y(), 0.0}, 0.0);
+  EXPECT_TRUE(w.truth().gps_outage);
+  const Eigen::Vector2d row2 = w.field().rowStart(1) + w.field().rowDirection() * 9.25;
+  w.setPose(common::Pose2D{row2.x(), row2.y(), M_PI}, 0.0);
+  EXPECT_FALSE(w.truth().gps_outage) << "row 2 keeps its fixes";
+}
