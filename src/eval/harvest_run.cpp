@@ -284,6 +284,7 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
       ni.speed = drive.speed;
       ni.odometer = nav.encoder.odometer(drive.encoder_left_ticks, drive.encoder_right_ticks);
       ni.articulation = drive.articulation;
+      ni.drive_target = drive.articulation_target;
       ni.drive_ok = (drive.faults & ~static_cast<uint16_t>(sim::kDriveFaultWatchdog)) == 0;
     }
     const control::NavigatorOutput nav_out = navigator.update(ni);

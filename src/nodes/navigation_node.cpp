@@ -124,6 +124,7 @@ int main(int argc, char** argv) {
       in.speed = drive.speed;
       in.odometer = cfg.encoder.odometer(drive.encoder_left_ticks, drive.encoder_right_ticks);
       in.articulation = drive.articulation;
+      in.drive_target = drive.articulation_target;  // wait_for_drive: the target the drive took
     }
     in.drive_ok = drive_fresh && cotton_rover::nodes::driveOk(drive);
     std::string drive_problem;

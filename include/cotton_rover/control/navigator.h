@@ -55,6 +55,10 @@ struct NavigatorParams {
   double pose_smoothing = 0.0;
   double pose_reset_distance = 0.3;  ///< a pose this far from the smoothed one replaces it [m]
   bool steer_while_creeping = true;  ///< forward creeps run pure pursuit (false: hold the articulation)
+  /// Rate-aware steering: a new articulation target only once the drive reports the last one
+  /// as its target (NavigatorInput::drive_target), at most `drive_wait_timeout` later.
+  bool wait_for_drive = false;
+  double drive_wait_timeout = 1.0;  ///< [s]
 
   template <class V>
   void visit(V& v) {
@@ -78,6 +82,11 @@ struct NavigatorParams {
              "a pose this far from the smoothed one replaces it");
     v.flag("steer_while_creeping", steer_while_creeping,
            "forward creeps steer by pure pursuit; false = hold the last articulation command");
+    v.flag("wait_for_drive", wait_for_drive,
+           "send a new articulation target only when the drive reports the last one as its "
+           "target (DriveStatus.articulation_target): never faster than the drive takes them");
+    v.number("drive_wait_timeout", drive_wait_timeout, 0.05, 10.0, "s",
+             "with wait_for_drive: steer anyway after waiting this long for the drive");
   }
   std::vector<std::string> validate() const { return common::validateParams(*this); }
 };
@@ -145,6 +154,8 @@ struct NavigatorInput {
   double odometer = 0.0;      ///< cumulative signed encoder distance [m]
   double articulation = std::numeric_limits<double>::quiet_NaN();  ///< measured [rad], NaN=none
   bool drive_ok = true;       ///< drive reports motion allowed and no fault
+  /// Articulation target the drive reports it is working on [rad]; NaN = unknown (no waiting).
+  double drive_target = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// cotton_rover/DriveCommand without the header.
