@@ -89,6 +89,7 @@ navsat:                          # GPS fix <-> map frame (GeographicLib local ta
   yaw_offset: 0.0                       # IMU yaw + offset = 0 when facing east [rad], -6.2832..6.2832, default 0
   lever_arm: [0.24, 0.0, 2.46]          # GPS antenna in base_link, used unless TF gives base_link->gps_link [m], -10..10 each, default [0.24 0 2.46] (URDF: 2.46 m mast)
   min_status: 0                         # lowest accepted NavSatStatus (-1 no fix, 0 fix, 1 SBAS, 2 RTK), -1..2, default 0
+  degraded_hold_time: 20.0                # after an RTK-fixed fix, float/single fixes are not fused for this long: dead reckoning through short float stretches (their errors are correlated for tens of seconds) [s], 0..3600, default 0 (off)
   zero_altitude: false                  # force the map z of fixes to 0 [bool], default false
   min_variance: 1.0e-6                  # floor on the fix position variance [m^2], 1e-12..1e4, default 1e-6
 parameter_estimation:            # Wan-Nelson parameter filter (odometry scale, lateral slip, gyro biases), fed back

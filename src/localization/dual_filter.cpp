@@ -180,6 +180,9 @@ FilterOutcome DualFilter::addFix(const FixSample& fix) {
   };
   if (stale(sp, fix.stamp, out)) return finish(out.overall());
   if (fix.status < params_.navsat.min_status) return finish(RejectReason::kNoFix);
+  // Dead-reckon through a short degraded stretch rather than follow its correlated errors.
+  if (fix.status < 2 && fix.stamp - last_precise_fix_ < params_.navsat.degraded_hold_time)
+    return finish(RejectReason::kNoFix);
   if (!std::isfinite(fix.latitude) || !std::isfinite(fix.longitude) ||
       !std::isfinite(fix.altitude) || std::fabs(fix.latitude) > 90.0)
     return finish(RejectReason::kNotFinite);
@@ -208,6 +211,7 @@ FilterOutcome DualFilter::addFix(const FixSample& fix) {
   if (r == RejectReason::kAccepted) {
     if (!gps_fused_) parameter_filter_.restartWindows();  // source switches to the global filter
     gps_fused_ = true;
+    if (fix.status >= 2) last_precise_fix_ = fix.stamp;
     parameter_filter_.updatePosition(fix.stamp, p.head<2>(), cov.topLeftCorner<2, 2>());
   }
   latest_stamp_ = std::max(latest_stamp_, fix.stamp);

@@ -154,7 +154,9 @@ bool GpsModel::sample(int64_t stamp_ns, const Eigen::Vector3d& antenna_enu, FixM
   out.stamp_ns = stamp_ns;
   out.frame_id = params_.frame_id;
   out.fix_mode = mode;
-  out.status = (mode == FixMode::kSingle) ? 0 : 2;
+  // NavSatStatus as gps_node reports a receiver through gpsd: RTK fixed = GBAS_FIX (2), RTK
+  // float (like DGPS) = SBAS_FIX (1), single = FIX (0).
+  out.status = mode == FixMode::kRtkFixed ? 2 : (mode == FixMode::kRtkFloat ? 1 : 0);
   out.truth_enu = antenna_enu;
   out.enu = antenna_enu + err;
   frame_.toGeodetic(out.enu, out.latitude, out.longitude, out.altitude);

@@ -87,8 +87,11 @@ struct DriveResult {
 
 /// Drive `duration` s: IMU 50 Hz, odometry 50 Hz reading `odom_factor` x the true speed,
 /// gyro z biased by `gyro_bias`, RTK fixes at 5 Hz (2 cm noise) unless in [gap0, gap1).
+/// In [float0, float1) the fixes are RTK float: status 1, 0.25 m std reported, and 0.3 m off to
+/// the left all the time (a correlated error, as a float solution's is).
 DriveResult drive(const LocalizationParams& params, double duration, double odom_factor,
-                  double gyro_bias, double gap0 = -1, double gap1 = -1) {
+                  double gyro_bias, double gap0 = -1, double gap1 = -1, double float0 = -1,
+                  double float1 = -1) {
   DualFilter f(params);
   GeographicLib::LocalCartesian enu(kLat, kLon, kAlt);
   Noise noise;
@@ -120,9 +123,12 @@ DriveResult drive(const LocalizationParams& params, double duration, double odom
                                 s.y + 0.24 * std::sin(s.yaw) + 0.02 * noise.next(), 2.46);
       FixSample fix;
       fix.stamp = t + 0.002;
-      fix.status = 2;
-      enu.Reverse(ant.x(), ant.y(), ant.z(), fix.latitude, fix.longitude, fix.altitude);
-      fix.covariance = Eigen::Matrix3d::Identity() * 4e-4;
+      const bool floating = k * dt >= float0 && k * dt < float1;
+      fix.status = floating ? 1 : 2;
+      const double off = floating ? 0.3 : 0.0;
+      enu.Reverse(ant.x() - off * std::sin(s.yaw), ant.y() + off * std::cos(s.yaw), ant.z(), fix.latitude,
+                  fix.longitude, fix.altitude);
+      fix.covariance = Eigen::Matrix3d::Identity() * (floating ? 0.0625 : 4e-4);
       fix.covariance_type = 2;
       f.addFix(fix);
     }
@@ -191,6 +197,21 @@ TEST(LocalizationDual, GpsOutageAndNoFixAreHandled) {
   fix.longitude = kLon;
   EXPECT_EQ(f.addFix(fix).global, RejectReason::kNotReady);  // no state or heading yet
   EXPECT_EQ(f.monitor(SensorId::kGps0).rejected(), 2);
+}
+
+// A 15 s RTK-float stretch whose error is a steady 0.3 m: fused as white noise it drags the
+// pose towards it; with degraded_hold_time the filter dead-reckons through it.
+TEST(LocalizationDual, DegradedHoldDeadReckonsThroughAFloatStretch) {
+  LocalizationParams p = roverParams(false);
+  p.navsat.degraded_hold_time = 0.0;
+  const DriveResult fused = drive(p, 90.0, 1.0, 0.0, -1, -1, 40.0, 55.0);
+  p.navsat.degraded_hold_time = 20.0;
+  const DriveResult held = drive(p, 90.0, 1.0, 0.0, -1, -1, 40.0, 55.0);
+  EXPECT_GT(fused.global_max, 0.15);
+  EXPECT_LT(held.global_max, 0.10);
+  // A stretch longer than the hold: the float fixes are fused again after it.
+  const DriveResult long_float = drive(p, 90.0, 1.0, 0.0, -1, -1, 30.0, 80.0);
+  EXPECT_GT(long_float.global_max, 0.15);
 }
 
 TEST(LocalizationDual, StaleMeasurementsAndTimeouts) {

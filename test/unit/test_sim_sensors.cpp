@@ -124,6 +124,7 @@ TEST(Gps, DegradedZonesFloatAndDropouts) {
   EXPECT_GT(g.size(), 180u);  // ~250 of 500
   EXPECT_LT(g.size(), 320u);
   EXPECT_EQ(g.back().fix_mode, FixMode::kRtkFloat);
+  EXPECT_EQ(g.back().status, 1);  // SBAS_FIX, as gps_node reports RTK float (RTK fixed = 2)
   EXPECT_NEAR(g.back().position_covariance[0], 0.25 * 0.25, 1e-12);
   double max_err = 0.0;
   for (const auto& s : g) max_err = std::max(max_err, (s.enu - s.truth_enu).head<2>().norm());

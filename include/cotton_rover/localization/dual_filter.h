@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -130,6 +131,7 @@ class DualFilter {
   double last_gyro_stamp_[2] = {-1e300, -1e300};
   double last_odom_stamp_ = -1e300;
   Eigen::Vector3d last_gps_position_ = Eigen::Vector3d::Zero();
+  double last_precise_fix_ = -std::numeric_limits<double>::infinity();  ///< stamp of the last fused RTK-fixed fix
 };
 
 }  // namespace localization

@@ -35,6 +35,10 @@ struct NavSatParams {
   double yaw_offset = 0.0;            ///< [rad]; IMU yaw + offset = 0 when facing east
   std::vector<double> lever_arm{0.24, 0.0, 2.46};  ///< antenna in base_link [m] (URDF default)
   int min_status = 0;                 ///< fixes with a lower status are rejected (0 = any fix)
+  /// After a fused RTK-fixed fix (status 2), fixes of a lower status are not fused for this long
+  /// [s]: the filter dead-reckons through short float / single stretches (their errors are
+  /// correlated for tens of seconds, so fusing them as white noise drags the pose off); 0 = off.
+  double degraded_hold_time = 0.0;
   bool zero_altitude = false;         ///< world z of every fix forced to 0
   double min_variance = 1e-6;         ///< floor on the fix's position variance [m^2]
 
@@ -50,6 +54,9 @@ struct NavSatParams {
     v.numbers("lever_arm", lever_arm, 3, -10.0, 10.0, "m",
               "GPS antenna position in base_link (used unless TF provides it)");
     v.integer("min_status", min_status, -1, 2, "", "lowest accepted NavSatStatus status");
+    v.number("degraded_hold_time", degraded_hold_time, 0.0, 3600.0, "s",
+             "after an RTK-fixed fix, lower-status fixes are not fused for this long (dead "
+             "reckoning through short float stretches); 0 = off");
     v.flag("zero_altitude", zero_altitude, "force world z of fixes to 0");
     v.number("min_variance", min_variance, 1e-12, 1e4, "m^2", "floor on fix variance");
   }
