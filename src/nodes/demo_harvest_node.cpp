@@ -10,6 +10,8 @@
 #include <ros/ros.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <cstdio>
 #include <cstdlib>
 #include <utility>
@@ -27,6 +29,7 @@
 
 using cotton_rover::BollTruthArray;
 using cotton_rover::HarvestState;
+using cotton_rover::NavigationStatus;
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "demo_harvest");
@@ -66,6 +69,9 @@ int main(int argc, char** argv) {
   cotton_rover::demo::HarvestDemo demo(world, path, params, reach, harvest.harvest.max_attempts);
 
   HarvestState::ConstPtr state;
+  double progress = std::numeric_limits<double>::quiet_NaN();  // along the path [m]
+  ros::Subscriber nav_sub = nh.subscribe<NavigationStatus>(
+      "navigation/status", 5, [&](const NavigationStatus::ConstPtr& m) { progress = m->progress; });
   ros::Time last_truth_bolls;
   ros::Subscriber state_sub = nh.subscribe<HarvestState>(
       "harvest/state", 10, [&](const HarvestState::ConstPtr& m) {
@@ -106,7 +112,7 @@ int main(int argc, char** argv) {
       if (state)
         std::printf("demo: progress: %.1f s of harvest, %.2f of %.1f m along the path, %u bolls picked (machine "
                     "count), state %s\n",
-                    state->elapsed, state->distance_travelled, path->length(), state->bolls_picked,
+                    state->elapsed, std::isfinite(progress) ? progress : 0.0, path->length(), state->bolls_picked,
                     state->state.c_str());
       else
         std::printf("demo: progress: waiting for the harvest to start (%.0f s of sim time)\n", (now - first).toSec());
