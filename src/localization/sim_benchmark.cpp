@@ -32,15 +32,6 @@ Eigen::Isometry3d translation(const std::vector<double>& p) {
 
 double yawOf(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
 
-void feed(DualFilter& f, const SimInput& in) {
-  switch (in.kind) {
-    case SimInput::kImu0: f.addImu(0, in.imu); break;
-    case SimInput::kImu1: f.addImu(1, in.imu); break;
-    case SimInput::kOdom: f.addOdometry(in.odom); break;
-    case SimInput::kFix: f.addFix(in.fix); break;
-  }
-}
-
 void applyMounts(DualFilter& f, const SimRecording& rec) {
   f.setMount(SensorId::kImu0, rec.base_T_imu0);
   f.setMount(SensorId::kImu1, rec.base_T_imu1);
@@ -96,7 +87,6 @@ SimRecording recordSimRun(const sim::WorldParams& world_params,
 
   const double command_dt = 1.0 / drive.command_rate, truth_dt = 1.0 / truth_rate;
   double next_command = 0.0, next_truth = 0.0;
-  std::vector<SimInput> batch;
   while (world.time() < duration - 1e-9) {
     const double t = world.time();
     if (t >= next_command - 1e-9) {
@@ -143,38 +133,13 @@ SimRecording recordSimRun(const sim::WorldParams& world_params,
     }
     world.step();
 
-    batch.clear();
-    for (const auto& s : world.drainImu()) {
-      SimInput in;
-      in.kind = s.frame_id == imu1_frame ? SimInput::kImu0 : SimInput::kImu1;
-      in.imu = fromSim(s);
-      in.stamp = in.imu.stamp;
-      batch.push_back(std::move(in));
-    }
-    for (const auto& s : world.drainGps()) {
-      SimInput in;
-      in.kind = SimInput::kFix;
-      in.fix = fromSim(s);
-      in.stamp = in.fix.stamp;
-      batch.push_back(std::move(in));
-    }
-    for (const auto& s : world.drainDriveStatus()) {
+    const std::vector<sim::DriveControllerStatus> statuses = world.drainDriveStatus();
+    for (const auto& s : statuses) {
       speed = s.speed;
       articulation = s.articulation;
-      common::WheelTwist twist;
-      const double stamp = s.stamp_ns * 1e-9;
-      if (odometry.update(stamp, s.encoder_left_ticks, s.encoder_right_ticks, s.articulation,
-                          twist) != common::WheelOdometry::Result::kOk)
-        continue;
-      last_twist = twist;
-      SimInput in;
-      in.kind = SimInput::kOdom;
-      in.odom = fromWheelTwist(twist, stamp, odom_params);
-      in.stamp = stamp;
-      batch.push_back(std::move(in));
     }
-    std::stable_sort(batch.begin(), batch.end(),
-                     [](const SimInput& a, const SimInput& b) { return a.stamp < b.stamp; });
+    std::vector<SimInput> batch =
+        toSimInputs(world.drainImu(), world.drainGps(), statuses, imu1_frame, odometry, odom_params, &last_twist);
     for (auto& in : batch) rec.inputs.push_back(std::move(in));
 
     if (world.time() >= next_truth - 1e-9) {

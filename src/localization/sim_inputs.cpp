@@ -74,6 +74,53 @@ OdomSample fromWheelTwist(const common::WheelTwist& t, double stamp, const commo
   return o;
 }
 
+std::vector<SimInput> toSimInputs(const std::vector<sim::ImuSample>& imu, const std::vector<sim::GpsSample>& gps,
+                                  const std::vector<sim::DriveControllerStatus>& drive,
+                                  const std::string& imu0_frame, common::WheelOdometry& odometry,
+                                  const common::WheelOdometryParams& odometry_params,
+                                  common::WheelTwist* last_twist) {
+  std::vector<SimInput> batch;
+  batch.reserve(imu.size() + gps.size() + drive.size());
+  for (const auto& s : imu) {
+    SimInput in;
+    in.kind = s.frame_id == imu0_frame ? SimInput::kImu0 : SimInput::kImu1;
+    in.imu = fromSim(s);
+    in.stamp = in.imu.stamp;
+    batch.push_back(std::move(in));
+  }
+  for (const auto& s : gps) {
+    SimInput in;
+    in.kind = SimInput::kFix;
+    in.fix = fromSim(s);
+    in.stamp = in.fix.stamp;
+    batch.push_back(std::move(in));
+  }
+  for (const auto& s : drive) {
+    common::WheelTwist twist;
+    const double stamp = s.stamp_ns * 1e-9;
+    if (odometry.update(stamp, s.encoder_left_ticks, s.encoder_right_ticks, s.articulation, twist) !=
+        common::WheelOdometry::Result::kOk)
+      continue;
+    if (last_twist) *last_twist = twist;
+    SimInput in;
+    in.kind = SimInput::kOdom;
+    in.odom = fromWheelTwist(twist, stamp, odometry_params);
+    in.stamp = stamp;
+    batch.push_back(std::move(in));
+  }
+  std::stable_sort(batch.begin(), batch.end(), [](const SimInput& a, const SimInput& b) { return a.stamp < b.stamp; });
+  return batch;
+}
+
+FilterOutcome feed(DualFilter& filter, const SimInput& in) {
+  switch (in.kind) {
+    case SimInput::kImu0: return filter.addImu(0, in.imu);
+    case SimInput::kImu1: return filter.addImu(1, in.imu);
+    case SimInput::kOdom: return filter.addOdometry(in.odom);
+    default: return filter.addFix(in.fix);
+  }
+}
+
 SimLocalizer::SimLocalizer(const LocalizationParams& params, const sim::WorldParams& world,
                            const common::WheelOdometryParams& odometry)
     : filter_(withFieldDatum(params, world)),
@@ -87,32 +134,8 @@ SimLocalizer::SimLocalizer(const LocalizationParams& params, const sim::WorldPar
 
 void SimLocalizer::add(const std::vector<sim::ImuSample>& imu, const std::vector<sim::GpsSample>& gps,
                        const std::vector<sim::DriveControllerStatus>& drive) {
-  struct Input {
-    double stamp;
-    int kind;  // 0 / 1 IMU, 2 odometry, 3 fix
-    size_t index;
-    OdomSample odom;
-  };
-  std::vector<Input> batch;
-  for (size_t i = 0; i < imu.size(); ++i)
-    batch.push_back({imu[i].stamp_ns * 1e-9, imu[i].frame_id == imu1_frame_ ? 0 : 1, i, {}});
-  for (size_t i = 0; i < gps.size(); ++i) batch.push_back({gps[i].stamp_ns * 1e-9, 3, i, {}});
-  for (const auto& s : drive) {
-    common::WheelTwist twist;
-    const double stamp = s.stamp_ns * 1e-9;
-    if (odometry_.update(stamp, s.encoder_left_ticks, s.encoder_right_ticks, s.articulation, twist) !=
-        common::WheelOdometry::Result::kOk)
-      continue;
-    batch.push_back({stamp, 2, 0, fromWheelTwist(twist, stamp, odometry_params_)});
-  }
-  std::stable_sort(batch.begin(), batch.end(), [](const Input& a, const Input& b) { return a.stamp < b.stamp; });
-  for (const Input& in : batch) {
-    switch (in.kind) {
-      case 0:
-      case 1: filter_.addImu(in.kind, fromSim(imu[in.index])); break;
-      case 2: filter_.addOdometry(in.odom); break;
-      default: filter_.addFix(fromSim(gps[in.index])); break;
-    }
+  for (const SimInput& in : toSimInputs(imu, gps, drive, imu1_frame_, odometry_, odometry_params_)) {
+    feed(filter_, in);
     ++messages_;
   }
 }

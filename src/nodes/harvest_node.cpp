@@ -166,14 +166,7 @@ class HarvestNode {
   }
 
   void autoStart() {
-    const bool ready = inputs_.manip.valid && inputs_.manip.link_ok && inputs_.nav.valid &&
-                       inputs_.localization_ok && inputs_.now - inputs_.bolls_stamp < 1.0;
-    if (!ready) {
-      ready_since_ = std::numeric_limits<double>::quiet_NaN();
-      return;
-    }
-    if (!std::isfinite(ready_since_)) ready_since_ = inputs_.now;
-    if (inputs_.now - ready_since_ < cfg_.start_delay) return;
+    if (!auto_start_.due(inputs_)) return;
     std::string why;
     if (!preflightPassed(why)) {
       ROS_WARN_THROTTLE(10.0, "harvest: auto start waits: %s", why.c_str());
@@ -191,7 +184,7 @@ class HarvestNode {
   int32_t manip_steps_h_ = 0, manip_steps_v_ = 0;
   bool manip_busy_ = false;
   double last_pose_ = -std::numeric_limits<double>::infinity();
-  double ready_since_ = std::numeric_limits<double>::quiet_NaN();
+  ct::AutoStartRule auto_start_{cfg_.start_delay};
   bool auto_started_ = false;
   bool estop_ = false;
   bool preflight_ok_ = false;

@@ -53,6 +53,17 @@ std::vector<std::string> HarvestParams::validate() const {
   return errors;
 }
 
+bool AutoStartRule::due(const HarvestInputs& in) {
+  const bool ready = in.manip.valid && in.manip.link_ok && in.nav.valid && in.localization_ok &&
+                     in.now - in.bolls_stamp < 1.0;
+  if (!ready) {
+    ready_since_ = std::numeric_limits<double>::quiet_NaN();
+    return false;
+  }
+  if (!std::isfinite(ready_since_)) ready_since_ = in.now;
+  return in.now - ready_since_ >= start_delay_;
+}
+
 const char* eventTypeName(HarvestEvent::Type t) {
   switch (t) {
     case HarvestEvent::kTransition: return "transition";

@@ -18,6 +18,7 @@
 #include "../nodes/sim_conversions.h"
 #include "../nodes/task_conversions.h"
 #include "cotton_rover/control/path.h"
+#include "cotton_rover/localization/ros_conversions.h"
 #include "tool_common.h"
 
 namespace cotton_rover {
@@ -35,17 +36,7 @@ ros::Time rosTime(double sim_seconds) {
 geometry_msgs::TransformStamped mount(const std::string& child, const Eigen::Isometry3d& base_from_child,
                                       const ros::Time& stamp) {
   geometry_msgs::TransformStamped t;
-  t.header.stamp = stamp;
-  t.header.frame_id = "base_link";
-  t.child_frame_id = child;
-  t.transform.translation.x = base_from_child.translation().x();
-  t.transform.translation.y = base_from_child.translation().y();
-  t.transform.translation.z = base_from_child.translation().z();
-  const Eigen::Quaterniond q(base_from_child.rotation());
-  t.transform.rotation.x = q.x();
-  t.transform.rotation.y = q.y();
-  t.transform.rotation.z = q.z();
-  t.transform.rotation.w = q.w();
+  localization::ros_conversions::toTransformMsg(base_from_child, stamp.toSec(), "base_link", child, t);
   return t;
 }
 

@@ -59,14 +59,7 @@ struct HarvestStack::Impl {
   }
 
   void autoStart() {
-    const bool ready = inputs.manip.valid && inputs.manip.link_ok && inputs.nav.valid &&
-                       inputs.localization_ok && inputs.now - inputs.bolls_stamp < 1.0;
-    if (!ready) {
-      ready_since = std::numeric_limits<double>::quiet_NaN();
-      return;
-    }
-    if (!std::isfinite(ready_since)) ready_since = inputs.now;
-    if (inputs.now - ready_since < cfg.start_delay) return;
+    if (!auto_start.due(inputs)) return;
     machine.start();
     started = true;
   }
@@ -94,7 +87,7 @@ struct HarvestStack::Impl {
   int32_t steps_h = 0, steps_v = 0;
   bool busy = false;
   double last_pose = -std::numeric_limits<double>::infinity();
-  double ready_since = std::numeric_limits<double>::quiet_NaN();
+  ct::AutoStartRule auto_start{cfg.start_delay};
   bool started = false, start_requested = false, structure_written = false, clock_set = false;
   long long next = 0;
   long ticks = 0, events = 0;

@@ -24,6 +24,7 @@
 #include "../../src/nodes/sim_conversions.h"
 #include "cotton_rover/BollDetectionArray.h"
 #include "cotton_rover/HarvestState.h"
+#include "cotton_rover/localization/ros_conversions.h"
 #include "cotton_rover/NavigationStatus.h"
 #include "cotton_rover/common/yaml_param_reader.h"
 #include "cotton_rover/localization/bag_replay.h"
@@ -66,17 +67,7 @@ int run(const std::vector<std::string>& args, std::string* out = nullptr,
 geometry_msgs::TransformStamped transform(const Eigen::Isometry3d& T, const std::string& parent,
                                           const std::string& child, const ros::Time& stamp) {
   geometry_msgs::TransformStamped t;
-  t.header.stamp = stamp;
-  t.header.frame_id = parent;
-  t.child_frame_id = child;
-  t.transform.translation.x = T.translation().x();
-  t.transform.translation.y = T.translation().y();
-  t.transform.translation.z = T.translation().z();
-  const Eigen::Quaterniond q(T.linear());
-  t.transform.rotation.w = q.w();
-  t.transform.rotation.x = q.x();
-  t.transform.rotation.y = q.y();
-  t.transform.rotation.z = q.z();
+  cotton_rover::localization::ros_conversions::toTransformMsg(T, stamp.toSec(), parent, child, t);
   return t;
 }
 

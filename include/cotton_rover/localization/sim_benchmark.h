@@ -16,6 +16,7 @@
 
 #include "cotton_rover/common/wheel_odometry.h"
 #include "cotton_rover/localization/dual_filter.h"
+#include "cotton_rover/localization/sim_inputs.h"
 #include "cotton_rover/sim/world.h"
 
 namespace cotton_rover {
@@ -40,14 +41,6 @@ struct DriveOptions {
   double command_rate = 20.0;   ///< [Hz]
 };
 
-/// One sensor input of the recorded stream.
-struct SimInput {
-  enum Kind : int { kImu0 = 0, kImu1 = 1, kOdom = 2, kFix = 3 } kind = kImu0;
-  double stamp = 0.0;
-  ImuSample imu;
-  OdomSample odom;
-  FixSample fix;
-};
 
 /// Ground truth of base_link at one instant.
 struct SimTruth {

@@ -21,6 +21,28 @@ FixSample fromSim(const sim::GpsSample& s);
 /// As the wheel_odometry node publishes /wheel_odom: twist only (pose covariance[0] = -1).
 OdomSample fromWheelTwist(const common::WheelTwist& t, double stamp, const common::WheelOdometryParams& p);
 
+/// One sensor input of the recorded stream.
+struct SimInput {
+  enum Kind : int { kImu0 = 0, kImu1 = 1, kOdom = 2, kFix = 3 } kind = kImu0;
+  double stamp = 0.0;
+  ImuSample imu;
+  OdomSample odom;
+  FixSample fix;
+};
+
+/// The samples the simulator produced since the last call as inputs in stamp order (stable):
+/// IMU 0 = frames named `imu0_frame`, the other IMU 1; wheel odometry from the drive statuses
+/// through `odometry` (as the wheel_odometry node makes /wheel_odom; `last_twist`, when given,
+/// gets the newest twist); the fixes.
+std::vector<SimInput> toSimInputs(const std::vector<sim::ImuSample>& imu, const std::vector<sim::GpsSample>& gps,
+                                  const std::vector<sim::DriveControllerStatus>& drive,
+                                  const std::string& imu0_frame, common::WheelOdometry& odometry,
+                                  const common::WheelOdometryParams& odometry_params,
+                                  common::WheelTwist* last_twist = nullptr);
+
+/// Hand one input to the filter.
+FilterOutcome feed(DualFilter& filter, const SimInput& in);
+
 /// The dual filter over a running simulator's sensors.
 class SimLocalizer {
  public:

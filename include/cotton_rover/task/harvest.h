@@ -357,6 +357,20 @@ struct HarvestContext;  // the machine's shared data (src/task/harvest_context.h
 /// The harvest task: IDLE -start-> HOMING -> HARVEST (LOOK, FOLLOW, CREEP, MOVE_VERTICAL,
 /// PICK (EXTEND, DWELL, RETRACT, VERIFY)) -> FINISHED; any fault -> FAULT (recovery by reset()
 /// or start() once the fault has cleared).  Operator commands take effect at the next update().
+/// The harvest node's auto_start rule (also replayed by `scripts/replay --stack harvest`): the
+/// inputs are ready (manipulator link up, navigation and localisation alive, a boll frame younger
+/// than 1 s) and have been so without a break for `start_delay` [s].
+class AutoStartRule {
+ public:
+  explicit AutoStartRule(double start_delay) : start_delay_(start_delay) {}
+  /// Call every tick; true while the start is due.
+  bool due(const HarvestInputs& in);
+
+ private:
+  double start_delay_;
+  double ready_since_ = std::numeric_limits<double>::quiet_NaN();
+};
+
 class HarvestMachine {
  public:
   /// Throws std::invalid_argument listing every bad parameter.
