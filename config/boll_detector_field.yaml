@@ -17,8 +17,8 @@ detector:
   confidence_threshold: 0.45  # keep detections with objectness x class probability at least this; the field model's operating point, chosen on the validation set, see docs/detection_training.md [1] default 0.5, range [0, 1]
   nms_threshold: 0.3  # IoU above which the lower-scoring box of the same class is suppressed; 0.3 since the retrained models box parts of a boll beside the whole one (at 0.45 the boll_detector_sim rostest saw 15 % of the bolls get a second track id) [1] default 0.45, range [0, 1]
   resize_mode: letterbox  # fit the frame into the network input keeping its aspect ratio (padding) or stretched [letterbox|stretch] default letterbox
-  input_width: 0  # network input width, a multiple of 32; 0 = the cfg's [net] width [px] default 0, range [0, 4096]
-  input_height: 0  # network input height, a multiple of 32; 0 = the cfg's [net] height [px] default 0, range [0, 4096]
+  input_width: 896  # network input width, a multiple of 32; 0 = the cfg's [net] width; 896 (the cfg says 608) is the field model's operating point, chosen on the real and field-scene validation sets, see docs/detection_training.md [px] default 0, range [0, 4096]
+  input_height: 896  # network input height, a multiple of 32; 0 = the cfg's [net] height; 896 with input_width [px] default 0, range [0, 4096]
   classes: []  # class ids to report; empty = every class [class id] default [], range [0, 9999]
 stereo:
   method: sgbm  # semi-global matching of the box's rows (robust to partial occlusion) or ZNCC template matching [sgbm|zncc] default sgbm

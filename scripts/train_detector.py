@@ -280,7 +280,8 @@ def parse_args(argv):
     p.add_argument("--out", default=None, help="output prefix: PREFIX.cfg, .weights, .names")
     p.add_argument("--names", default="open_boll", help="comma-separated class names (default open_boll)")
     p.add_argument("--init", default=None, help="start from this PREFIX.cfg/.weights (fine-tuning; keeps its "
-                   "architecture, input size, anchors and heads); its figures are printed before and after")
+                   "architecture, anchors and heads, and its input size unless --net-width / --net-height are "
+                   "given); its figures are printed before and after")
     p.add_argument("--pretrained", default=None, help="darknet PREFIX (or 'coco': COCO YOLOv3-tiny) whose "
                    "architecture and weights are used with new one-class heads and k-means anchors")
     p.add_argument("--backbone", default=None, help="darknet PREFIX (or 'coco') whose leading convolutions "
@@ -322,6 +323,7 @@ def parse_args(argv):
             if "real_fraction" not in explicit:
                 a.real_fraction = 0.25
     a.preset = preset
+    a.resize_init = bool({"net_width", "net_height"} & explicit)
     if a.out is None:
         p.error("--out PREFIX is needed without a --preset")
     if a.render is None:
@@ -378,6 +380,10 @@ def main(argv=None):
         if getattr(args, k) == "coco":
             setattr(args, k, coco_prefix(args.work))
     init = darknet.load_model(args.init) if args.init else None
+    if init is not None and args.resize_init:  # convolutions do not depend on the input size
+        log("== input of %s changed from %dx%d to %dx%d" % (args.init, init.width, init.height,
+                                                            args.net_width, args.net_height))
+        init.width, init.height = args.net_width, args.net_height
     net_w, net_h = (init.width, init.height) if init else (args.net_width, args.net_height)
 
     log("== data")

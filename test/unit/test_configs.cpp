@@ -140,10 +140,12 @@ std::vector<std::string> valueLines(const std::string& file, const std::set<std:
 }
 }  // namespace
 
-TEST(Configs, FieldDetectorConfigDiffersOnlyInModelAndConfidence) {
+TEST(Configs, FieldDetectorConfigDiffersOnlyInModelAndOperatingPoint) {
   // config/boll_detector_field.yaml (rover.launch) and config/boll_detector.yaml (simulation)
-  // hold the same keys in the same order; only the model and its operating point differ.
-  const std::set<std::string> model_keys{"model_cfg", "model_weights", "class_names", "confidence_threshold"};
+  // hold the same keys in the same order; only the model and its operating point (confidence,
+  // input size) differ.
+  const std::set<std::string> model_keys{"model_cfg",  "model_weights", "class_names", "confidence_threshold",
+                                         "input_width", "input_height"};
   const auto fast = valueLines("boll_detector.yaml", model_keys);
   const auto field = valueLines("boll_detector_field.yaml", model_keys);
   ASSERT_GT(fast.size(), 30u);
