@@ -75,6 +75,7 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${GeographicLib_INCLUDE_DIRS} 
 # common: parameter convention, articulated-vehicle kinematics
 add_library(${PROJECT_NAME}_common
   src/common/articulated_kinematics.cpp
+  src/common/fisheye_model.cpp
   src/common/params.cpp
   src/common/wheel_odometry.cpp
 )
@@ -99,6 +100,7 @@ add_library(${PROJECT_NAME}_sim
   src/sim/drive.cpp
   src/sim/drive_controller.cpp
   src/sim/field.cpp
+  src/sim/fisheye_view.cpp
   src/sim/manipulator.cpp
   src/sim/picking.cpp
   src/sim/scenario_file.cpp
@@ -174,6 +176,7 @@ add_library(${PROJECT_NAME}_control
   src/control/path.cpp
   src/control/pose_smoother.cpp
   src/control/pure_pursuit.cpp
+  src/control/row_yaw.cpp
   src/control/speed_pid.cpp
 )
 target_link_libraries(${PROJECT_NAME}_control ${PROJECT_NAME}_common)
@@ -186,6 +189,7 @@ add_library(${PROJECT_NAME}_perception
   src/perception/detector.cpp
   src/perception/letterbox.cpp
   src/perception/nms.cpp
+  src/perception/row_heading.cpp
   src/perception/stereo.cpp
   src/perception/tracker.cpp
   src/perception/yolo_labels.cpp
@@ -441,6 +445,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_localization
     test/unit/test_localization_dual.cpp
     test/unit/test_localization_ekf.cpp
+    test/unit/test_localization_heading.cpp
     test/unit/test_localization_navsat.cpp
   )
   target_link_libraries(test_localization ${PROJECT_NAME}_localization ${PROJECT_NAME}_config
@@ -483,6 +488,10 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_eval ${PROJECT_NAME}_config ${PROJECT_NAME}_eval GTest::gtest_main)
   target_compile_definitions(test_eval PRIVATE COTTON_ROVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+  catkin_add_gtest(test_row_heading test/unit/test_row_heading.cpp)
+  target_link_libraries(test_row_heading ${PROJECT_NAME}_perception ${PROJECT_NAME}_sim
+    GTest::gtest_main)
+
   catkin_add_gtest(test_perception
     test/unit/test_perception_detector.cpp
     test/unit/test_perception_labels.cpp
@@ -524,6 +533,7 @@ if(CATKIN_ENABLE_TESTING)
     test/unit/test_control_path.cpp
     test/unit/test_control_pose_smoother.cpp
     test/unit/test_control_pursuit.cpp
+    test/unit/test_control_row_yaw.cpp
     test/unit/test_control_speed.cpp
   )
   target_link_libraries(test_control ${PROJECT_NAME}_control GTest::gtest_main)

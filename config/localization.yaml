@@ -82,6 +82,27 @@ gps0:                         # Emlid Reach RS RTK-GPS on the 2.46 m mast (globa
   remove_gravitational_acceleration: false  # IMU: subtract gravity using the message orientation [bool], default true
   timeout: 1.0                          # timed out (diagnostic ERROR) after this long without accepted data [s], 0.001..1e4, default 0.5
   max_age: 2.0                          # data older than the newest stamp by more than this are stale [s], 0.001..1e4, default 1.0
+heading0:                      # fisheye row heading (issue 16): yaw of base_link in map = the taught path's row heading + the row direction the fisheye camera measures (perception/row_heading.h); global filter only; the mod-pi ambiguity of a line resolved towards the filter's yaw; off by default (scripts/evaluate navigation --fisheye turns it on)
+  enabled: false                        # use this sensor [bool], default false
+  topic: /row_heading/yaw               # geometry_msgs/PoseWithCovarianceStamped, yaw and its variance (covariance[35]) used [string]
+  frame_id: base_link                   # frame of the data; mount base_link->frame from TF / --static-tf [string]
+  config: [0, 0, 0,  0, 0, 1,  0, 0, 0,  0, 0, 0,  0, 0, 0]  # fused variables, 0/1 each: x y z, roll pitch yaw, vx vy vz, vroll vpitch vyaw, ax ay az; default yaw only
+  use_in_local: false                   # fused by the local (odom) filter [bool], default false
+  use_in_global: true                   # fused by the global (map) filter [bool], default true
+  covariance_override: [0, 0, 0,  0, 0, 0,  0, 0, 0,  0, 0, 0,  0, 0, 0]  # variance used instead of the message's when > 0 [unit^2], 0..1e6 each, default all 0 (use the message)
+  pose_rejection_threshold: 5.0         # Mahalanobis gate of the yaw [sigma], 0.1..1e9, default 5
+  twist_rejection_threshold: 1.0e+9      # unused (no twist part) [sigma], 0.1..1e9, default 1e9 (off)
+  acceleration_rejection_threshold: 1.0e+9  # unused [sigma], 0.1..1e9, default 1e9 (off)
+  remove_gravitational_acceleration: false  # unused [bool], default true
+  timeout: 2.0                          # timed out (diagnostic ERROR) after this long without accepted data; no estimate in the headland turns [s], 0.001..1e4, default 2
+  max_age: 1.0                          # data older than the newest stamp by more than this are stale [s], 0.001..1e4, default 1.0
+imu_yaw_offset:                  # IMU compass offsets learned from heading0 (each IMU's yaw - the heading; subtracted before the global filter fuses the IMU yaw); only while heading0 samples arrive
+  enabled: true                         # learn and apply the offsets [bool], default true
+  sigma: 0.1                            # prior std of each offset [rad], 1e-6..1, default 0.1
+  random_walk: 1.0e-4                   # random walk of the offsets [rad/sqrt(s)], 0..1, default 1e-4
+  imu_noise: 0.01                       # std of the IMU yaw's white noise, not its offset (sim: imu/heading_noise) [rad], 1e-6..1, default 0.01
+  rejection_threshold: 5.0              # Mahalanobis gate of an offset update [sigma], 0.1..1e9, default 5
+  max_age: 0.2                          # the IMU yaw used is at most this older than the heading sample [s], 0.001..10, default 0.2
 navsat:                          # GPS fix <-> map frame (GeographicLib local tangent plane: no UTM zones)
   use_datum: false                      # map frame from datum instead of the first good fix [bool], default false
   datum: [0.0, 0.0, 0.0, 0.0]           # latitude [deg], longitude [deg], altitude [m], heading of map x in ENU [rad, 0 = east]; -360..1e5, default [0 0 0 0]

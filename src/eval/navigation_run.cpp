@@ -13,6 +13,7 @@
 #include "cotton_rover/common/params.h"
 #include "cotton_rover/control/field_path.h"
 #include "cotton_rover/control/pure_pursuit.h"
+#include "cotton_rover/control/row_yaw.h"
 
 namespace cotton_rover {
 namespace eval {
@@ -120,6 +121,13 @@ std::vector<std::string> checkPathAgainstScenario(const control::Path& path,
   return problems;
 }
 
+std::vector<std::string> FisheyeOptions::validate() const {
+  auto errors = common::validateParams(*this);
+  for (const auto& e : view.validate()) errors.push_back("view/" + e);
+  for (const auto& e : row_heading.validate()) errors.push_back("row_heading/" + e);
+  return errors;
+}
+
 ErrorStats tableEntry(const std::vector<SegmentStats>& table, const std::string& label) {
   for (const auto& e : table)
     if (e.label == label) return e.stats;
@@ -159,6 +167,20 @@ RunResult runNavigation(const sim::WorldParams& world_params,
       world.advance(period);
     }
   }
+  // Fisheye row heading: the view from the true pose, the estimator, the path's row heading.
+  std::unique_ptr<sim::FisheyeView> fisheye_view;
+  std::unique_ptr<perception::RowHeadingEstimator> row_heading;
+  if (opt.fisheye) {
+    if (!localizer || !opt.localization->heading0.enabled)
+      throw std::invalid_argument("the fisheye heading needs localisation in the loop with heading0 enabled");
+    const auto errors = opt.fisheye->validate();
+    if (!errors.empty()) throw std::invalid_argument("bad fisheye parameters:\n" + common::joinErrors(errors));
+    fisheye_view = std::make_unique<sim::FisheyeView>(world.field(), opt.fisheye->camera, opt.fisheye->view,
+                                                      world_params.seed + 4242);
+    row_heading = std::make_unique<perception::RowHeadingEstimator>(opt.fisheye->camera, opt.fisheye->row_heading);
+  }
+  double next_frame = world.time();
+  double fisheye_sum2 = 0.0;
   const double t0 = world.time();
   std::mt19937_64 rng(opt.noise_seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
@@ -197,6 +219,33 @@ RunResult runNavigation(const sim::WorldParams& world_params,
         pose_time = t;
       }
       in.pose = estimate;  // the last good estimate; the navigator judges its age
+      if (fisheye_view && t >= next_frame - 1e-9) {
+        next_frame += 1.0 / opt.fisheye->view.rate;
+        const std::clock_t c0 = std::clock();
+        const cv::Mat image = fisheye_view->render(front);
+        const perception::RowHeading h = row_heading->estimate(image);
+        FisheyeStats& fs = r.fisheye_stats;
+        ++fs.frames;
+        if (opt.fisheye_frame) opt.fisheye_frame(t, image, h);
+        if (h.valid && pose_time == t) {
+          const control::RowYaw ry =
+              control::rowYaw(*path, estimate, h.relative_yaw, opt.fisheye->max_distance, opt.fisheye->end_margin);
+          if (ry.valid) {
+            ++fs.estimates;
+            const double e = std::remainder(h.relative_yaw - (ry.row_heading - front.yaw), M_PI);
+            fisheye_sum2 += e * e;
+            fs.error_max = std::max(fs.error_max, std::fabs(e));
+            localization::HeadingSample hs;
+            hs.stamp = t;
+            hs.yaw = ry.yaw;
+            hs.variance = h.variance;
+            hs.axial = true;
+            if (localizer->addHeading(hs).global == localization::RejectReason::kAccepted) ++fs.fused;
+            else ++fs.rejected;
+          }
+        }
+        fs.cpu_seconds += static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+      }
     }
     if (opt.pose_noise > 0.0) {
       in.pose.x += opt.pose_noise * gauss(rng);
@@ -237,6 +286,7 @@ RunResult runNavigation(const sim::WorldParams& world_params,
     row.ground_zone = truth.ground_zone;
     row.gps_outage = truth.gps_outage;
     row.pose_error = std::hypot(in.pose.x - front.x, in.pose.y - front.y);
+    row.yaw_error = std::remainder(in.pose.yaw - front.yaw, 2.0 * M_PI);
     if (where != PathErrorTracker::Where::kNotFound) {
       row.along = e.along;
       row.global_error = e.global_error;
@@ -279,6 +329,10 @@ RunResult runNavigation(const sim::WorldParams& world_params,
   }
   r.table = segmentTable(r.samples, *path);
   r.pose_error = computeStats(pose_errors);
+  r.fisheye = fisheye_view != nullptr;
+  if (r.fisheye_stats.estimates > 0) r.fisheye_stats.error_rms = std::sqrt(fisheye_sum2 / r.fisheye_stats.estimates);
+  if (localizer)
+    for (int i = 0; i < 2; ++i) r.fisheye_stats.imu_yaw_offset[i] = localizer->filter().imuYawOffset(i);
   r.wall_seconds = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
   return r;
 }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace cotton_rover {
 namespace eval {
@@ -19,6 +20,55 @@ ErrorStats outageStats(const RunResult& r) {
   for (const auto& t : r.trace)
     if (t.sampled && t.gps_outage) v.push_back(t.error);
   return computeStats(v);
+}
+
+ErrorStats outageYawStats(const RunResult& r) {
+  std::vector<double> v;
+  for (const auto& t : r.trace)
+    if (t.sampled && t.gps_outage) v.push_back(std::fabs(t.yaw_error));
+  return computeStats(v);
+}
+
+std::string formatFisheye(const RunResult& r) {
+  if (!r.fisheye) return "";
+  const FisheyeStats& f = r.fisheye_stats;
+  char b[512];
+  std::snprintf(b, sizeof b,
+                "fisheye row heading: %ld frames, %ld row directions on row segments (error vs truth rms %.1f mrad, "
+                "max %.1f mrad), %ld fused, %ld rejected; learned IMU yaw offsets %.1f / %.1f mrad; %.2f s CPU\n",
+                f.frames, f.estimates, f.error_rms * 1e3, f.error_max * 1e3, f.fused, f.rejected,
+                f.imu_yaw_offset[0] * 1e3, f.imu_yaw_offset[1] * 1e3, f.cpu_seconds);
+  return b;
+}
+
+std::string formatFisheyeComparison(const std::vector<RunResult>& without, const std::vector<RunResult>& with) {
+  std::string text;
+  char b[256];
+  auto figures = [&](const std::vector<RunResult>& runs, const char* label) {
+    double out_max = 0.0, out_sum = 0.0, yaw_max = 0.0, yaw_sum = 0.0, rows_sum = 0.0, worst_overall = 0.0;
+    for (const auto& r : runs) {
+      const ErrorStats o = outageStats(r), y = outageYawStats(r);
+      out_max = std::max(out_max, o.max);
+      out_sum += o.max;
+      yaw_max = std::max(yaw_max, y.max);
+      yaw_sum += y.mean;
+      rows_sum += rowStats(r).mean;
+      worst_overall = std::max(worst_overall, tableEntry(r.table, "overall").max);
+    }
+    const double n = static_cast<double>(std::max<size_t>(1, runs.size()));
+    std::snprintf(b, sizeof b, "  %-10s %10.3f %8.3f   %10.1f %8.1f   %10.3f %8.3f\n", label, out_sum / n, out_max,
+                  yaw_sum / n * 1e3, yaw_max * 1e3, rows_sum / n, worst_overall);
+    text += b;
+  };
+  std::snprintf(b, sizeof b,
+                "\nfisheye row heading over %zu seeds (\"mean\" = mean of the seeds' figures, \"worst\" = worst seed)\n"
+                "  %-10s %19s   %19s   %19s\n  %-10s %10s %8s   %10s %8s   %10s %8s\n",
+                without.size(), "", "outage max [m]", "outage |yaw| [mrad]", "rows mean / max [m]", "", "mean",
+                "worst", "mean of", "max", "mean", "overall");
+  text += b;
+  figures(without, "without");
+  figures(with, "with");
+  return text;
 }
 
 double rowReversalsPer10m(const RunResult& r, const control::Path& path) {

@@ -6,8 +6,22 @@
 namespace cotton_rover {
 namespace localization {
 
+const char* const kSensorNames[kSensorCount] = {"imu0", "imu1", "odom0", "gps0", "heading0"};
+
 std::vector<std::string> LocalizationParams::validate() const {
   return common::validateParams(*this);
+}
+
+SensorParams LocalizationParams::defaultHeadingParams() {
+  SensorParams p;
+  p.enabled = false;
+  p.topic = "/row_heading/yaw";
+  p.config[kYaw] = 1.0;
+  p.use_in_local = false;
+  p.use_in_global = true;
+  p.pose_rejection_threshold = 5.0;
+  p.timeout = 2.0;
+  return p;
 }
 
 RejectReason FilterOutcome::overall() const {
@@ -25,11 +39,12 @@ DualFilter::DualFilter(const LocalizationParams& params)
       navsat_(params.navsat),
       parameter_filter_(params.parameter_estimation) {
   mounts_.fill(Eigen::Isometry3d::Identity());
-  const char* names[kSensorCount] = {"imu0", "imu1", "odom0", "gps0"};
   for (int i = 0; i < kSensorCount; ++i) {
     const SensorParams& sp = sensorParams(static_cast<SensorId>(i));
-    monitors_[i] = SensorMonitor(std::string(names[i]) + " (" + sp.topic + ")", sp.timeout);
+    monitors_[i] = SensorMonitor(std::string(kSensorNames[i]) + " (" + sp.topic + ")", sp.timeout);
   }
+  const double offset_var = params_.imu_yaw_offset.sigma * params_.imu_yaw_offset.sigma;
+  yaw_offset_var_[0] = yaw_offset_var_[1] = offset_var;
   if (params_.navsat.use_datum) navsat_.initializeFromDatum();
 }
 
@@ -39,6 +54,7 @@ const SensorParams& DualFilter::sensorParams(SensorId sensor) const {
     case SensorId::kImu1: return params_.imu1;
     case SensorId::kOdom0: return params_.odom0;
     case SensorId::kGps0: return params_.gps0;
+    case SensorId::kHeading0: return params_.heading0;
   }
   return params_.imu0;
 }
@@ -111,7 +127,22 @@ FilterOutcome DualFilter::addImu(int index, const ImuSample& imu) {
                                        : Eigen::Vector3d::Zero();
   const SensorMeasurements sm = imuMeasurements(imu, sp, mount, params_.gravity, bias_imu);
   if (sp.use_in_local) out.local = fuse(local_, sm);
-  if (sp.use_in_global) out.global = fuse(global_, sm);
+  for (const Measurement& m : sm.parts)
+    if (m.mask[kYaw] && std::isfinite(m.z(kYaw))) {
+      last_imu_yaw_[index] = m.z(kYaw);
+      last_imu_yaw_stamp_[index] = imu.stamp;
+    }
+  if (sp.use_in_global) {
+    if (yaw_offset_active_ && params_.imu_yaw_offset.enabled) {
+      // The global filter takes the compass corrected by the offset learned from heading0.
+      SensorMeasurements corrected = sm;
+      for (Measurement& m : corrected.parts)
+        if (m.mask[kYaw]) m.z(kYaw) = wrapAngle(m.z(kYaw) - yaw_offset_[index]);
+      out.global = fuse(global_, corrected);
+    } else {
+      out.global = fuse(global_, sm);
+    }
+  }
 
   // Close the gyro window against the state's attitude (fed by the IMU orientation).
   if (parameter_filter_.enabled() && gyro_used) {
@@ -215,6 +246,55 @@ FilterOutcome DualFilter::addFix(const FixSample& fix) {
     parameter_filter_.updatePosition(fix.stamp, p.head<2>(), cov.topLeftCorner<2, 2>());
   }
   latest_stamp_ = std::max(latest_stamp_, fix.stamp);
+  return finish(r);
+}
+
+FilterOutcome DualFilter::addHeading(const HeadingSample& h) {
+  FilterOutcome out;
+  const SensorParams& sp = params_.heading0;
+  const int id = static_cast<int>(SensorId::kHeading0);
+  if (!sp.enabled) return out;
+  auto finish = [&](RejectReason r) {
+    out.global = sp.use_in_global ? r : RejectReason::kDisabled;
+    monitors_[id].record(h.stamp, out.overall());
+    return out;
+  };
+  if (stale(sp, h.stamp, out)) return finish(out.overall());
+  if (!std::isfinite(h.yaw)) return finish(RejectReason::kNotFinite);
+  if (!std::isfinite(h.variance) || h.variance <= 0.0) return finish(RejectReason::kBadCovariance);
+  if (!global_.initialized()) return finish(RejectReason::kNotReady);
+  global_.predictTo(h.stamp);
+  double yaw = h.yaw;
+  if (h.axial)  // a line: the direction nearest the filter's yaw
+    yaw = global_.state()(kYaw) + std::remainder(h.yaw - global_.state()(kYaw), M_PI);
+  Measurement m;
+  m.stamp = h.stamp;
+  m.z(kYaw) = wrapAngle(yaw);
+  m.covariance(kYaw, kYaw) = h.variance;
+  const UpdateMask config = maskFromNumbers(sp.config);
+  m.mask[kYaw] = config[kYaw];
+  m.mahalanobis_threshold = sp.pose_rejection_threshold;
+  applyCovarianceOverride(sp, m);
+  const RejectReason r = sp.use_in_global ? global_.process(m) : RejectReason::kDisabled;
+
+  // IMU compass offsets: offset_i = IMU yaw_i - heading (random constant + walk).
+  const ImuYawOffsetParams& op = params_.imu_yaw_offset;
+  if (op.enabled && r == RejectReason::kAccepted) {
+    for (int i = 0; i < 2; ++i) {
+      if (std::fabs(h.stamp - last_imu_yaw_stamp_[i]) > op.max_age) continue;
+      if (yaw_offset_stamp_[i] > -1e299)
+        yaw_offset_var_[i] += op.random_walk * op.random_walk * std::max(0.0, h.stamp - yaw_offset_stamp_[i]);
+      yaw_offset_stamp_[i] = h.stamp;
+      const double innovation = wrapAngle(last_imu_yaw_[i] - m.z(kYaw) - yaw_offset_[i]);
+      const double s = yaw_offset_var_[i] + m.covariance(kYaw, kYaw) + op.imu_noise * op.imu_noise;
+      if (innovation * innovation > op.rejection_threshold * op.rejection_threshold * s) continue;
+      const double k = yaw_offset_var_[i] / s;
+      yaw_offset_[i] += k * innovation;
+      yaw_offset_var_[i] *= 1.0 - k;
+      yaw_offset_active_ = true;
+    }
+  }
+  latest_stamp_ = std::max(latest_stamp_, h.stamp);
   return finish(r);
 }
 

@@ -172,7 +172,7 @@ std::string Replayer::summaryJson(double cpu_seconds, const std::string& bag) co
     << num(pf.gyroBias(0).z()) << "], \"gyro_bias_imu1\": [" << num(pf.gyroBias(1).x()) << ", "
     << num(pf.gyroBias(1).y()) << ", " << num(pf.gyroBias(1).z()) << "]},\n";
   s << "  \"sensors\": {";
-  const char* names[kSensorCount] = {"imu0", "imu1", "odom0", "gps0"};
+  const char* const* names = kSensorNames;
   for (int i = 0; i < kSensorCount; ++i) {
     const SensorMonitor& m = filter_.monitor(static_cast<SensorId>(i));
     s << (i ? ", " : "") << "\"" << names[i] << "\": {\"accepted\": " << m.accepted()

@@ -140,6 +140,11 @@ void SimLocalizer::add(const std::vector<sim::ImuSample>& imu, const std::vector
   }
 }
 
+FilterOutcome SimLocalizer::addHeading(const HeadingSample& heading) {
+  ++messages_;
+  return filter_.addHeading(heading);
+}
+
 bool SimLocalizer::pose(double stamp, Eigen::Vector3d& x_y_yaw) {
   if (!filter_.gpsFused()) return false;
   filter_.predictTo(stamp);

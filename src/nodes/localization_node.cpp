@@ -335,12 +335,12 @@ class LocalizationNode {
   bool started_ = false;
   long non_finite_ = 0;
   std::array<bool, loc::kSensorCount> mount_done_{};
-  std::array<double, loc::kSensorCount> mount_first_try_{{-1.0, -1.0, -1.0, -1.0}};
-  std::array<double, loc::kSensorCount> last_warn_{{-1e300, -1e300, -1e300, -1e300}};
+  std::array<double, loc::kSensorCount> mount_first_try_{{-1.0, -1.0, -1.0, -1.0, -1.0}};
+  std::array<double, loc::kSensorCount> last_warn_{{-1e300, -1e300, -1e300, -1e300, -1e300}};
   std::array<loc::RejectReason, loc::kSensorCount> last_warned_{
       {loc::RejectReason::kAccepted, loc::RejectReason::kAccepted, loc::RejectReason::kAccepted,
-       loc::RejectReason::kAccepted}};
-  std::array<double, loc::kSensorCount> last_timeout_warn_{{-1e300, -1e300, -1e300, -1e300}};
+       loc::RejectReason::kAccepted, loc::RejectReason::kAccepted}};
+  std::array<double, loc::kSensorCount> last_timeout_warn_{{-1e300, -1e300, -1e300, -1e300, -1e300}};
 };
 
 }  // namespace

@@ -20,6 +20,8 @@
 #include <sys/stat.h>
 #include <vector>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "tool_common.h"
 #include "cotton_rover/common/yaml_param_reader.h"
 #include "cotton_rover/control/path.h"
@@ -53,6 +55,7 @@ int usage(const std::string& error) {
          "         [--json OUT] [--csv OUT] [--path auto|config|scenario|FILE]\n"
          "         [--pose-noise M] [--pose-noise-yaw RAD] [--timeout S] [--table table2|prelim]\n"
          "         [--save-path FILE] [--pose filter|truth] [--localization FILE] [--seeds N]\n"
+         "         [--fisheye off|on|both] [--fisheye-config FILE] [--fisheye-image PREFIX]\n"
          "  --scenario  simulator scenario (default config/scenarios/paper_field.yaml)\n"
          "  --config    navigation parameters (default config/navigation.yaml)\n"
          "  --set       override a key by its YAML path: navigation keys (steering_rate=10,\n"
@@ -71,7 +74,12 @@ int usage(const std::string& error) {
          "  --timeout   give up after this much simulated time (default: 900 s, or 4x the path's\n"
          "              length at cruise speed when longer)\n"
          "  --seeds N   N fields (the scenario's seed, seed+1, ...): each seed's table, then the\n"
-         "              mean and the worst over the seeds per segment\n";
+         "              mean and the worst over the seeds per segment\n"
+         "  --fisheye   on: fuse the fisheye row heading (heading0, config/fisheye.yaml) in the\n"
+         "              global filter; both: every seed without, then with it, and both summaries;\n"
+         "              off (default)\n"
+         "  --fisheye-image  write PREFIX_view.png and PREFIX_top.png: the first fisheye frame with a\n"
+         "              row direction after 20 s and its top-down reprojection\n";
   return 2;
 }
 
@@ -222,6 +230,7 @@ void printTable2(const Setup& s, const ev::RunResult& r, const std::string& scen
               p.pursuit.lookahead_gain, p.pursuit.lookahead_min, p.pursuit.lookahead_max,
               p.pursuit.path_error_gain, p.pursuit.prediction_time, p.speed.cruise_speed);
   std::printf("%s\n", poseLine(opt).c_str());
+  std::printf("%s", ev::formatFisheye(r).c_str());
   if (r.localization)
     std::printf("localisation in the loop: |steering pose - true base_link| mean %.3f m, max %.3f m over the "
                 "counted steps\n", r.pose_error.mean, r.pose_error.max);
@@ -247,6 +256,10 @@ void printTable2(const Setup& s, const ev::RunResult& r, const std::string& scen
     std::printf("while the GPS is out (no fix can come, %.1f s of counted steps): path error mean %.3f m, "
                 "max %.3f m (issue 16, gps_outage.yaml: max <= 0.15)\n",
                 out.count / s.nav.update_rate, out.mean, out.max);
+  const ev::ErrorStats out_yaw = ev::outageYawStats(r);
+  if (out.count > 0 && r.localization)
+    std::printf("  the global filter's |yaw error| meanwhile: mean %.1f mrad, max %.1f mrad\n", out_yaw.mean * 1e3,
+                out_yaw.max * 1e3);
   const ev::ErrorStats rows = rowStats(r);
   std::printf("\ntargets (issue 6): row mean %.3f m (<= 0.05: %s), overall max %.3f m "
               "(<= 0.25: %s)\n",
@@ -472,6 +485,7 @@ int main(int argc, char** argv) {
   std::string pose = "filter", localization_file = defaultFile("config/localization.yaml");
   double seeds_d = 1.0;
   bool timeout_given = false;
+  std::string fisheye = "off", fisheye_file = defaultFile("config/fisheye.yaml"), fisheye_image;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](std::string& out) {
@@ -502,6 +516,9 @@ int main(int argc, char** argv) {
     else if (a == "--pose") ok = value(pose) && (pose == "filter" || pose == "truth");
     else if (a == "--localization") ok = value(localization_file);
     else if (a == "--seeds") ok = number(seeds_d) && seeds_d >= 1.0 && seeds_d <= 1000.0 && seeds_d == std::floor(seeds_d);
+    else if (a == "--fisheye") ok = value(fisheye) && (fisheye == "off" || fisheye == "on" || fisheye == "both");
+    else if (a == "--fisheye-config") ok = value(fisheye_file);
+    else if (a == "--fisheye-image") ok = value(fisheye_image);
     else if (a == "-h" || a == "--help") return usage("");
     else return usage("unknown argument " + a);
     if (!ok) return usage(a + " needs a valid value");
@@ -523,6 +540,34 @@ int main(int argc, char** argv) {
     }
     opt.localization = &localization;
   }
+  ev::FisheyeOptions fisheye_options;
+  cotton_rover::localization::LocalizationParams localization_fisheye = localization;
+  if (fisheye != "off") {
+    if (pose != "filter") return usage("--fisheye needs --pose filter");
+    try {
+      auto errors = cm::loadParams(cm::YamlParamReader::fromFile(fisheye_file), fisheye_options);
+      const auto more = fisheye_options.validate();
+      errors.insert(errors.end(), more.begin(), more.end());
+      if (!errors.empty()) {
+        std::cerr << "evaluate navigation: bad parameters in " << fisheye_file << ":\n" << cm::joinErrors(errors) << "\n";
+        return 2;
+      }
+    } catch (const std::exception& ex) {
+      std::cerr << "evaluate navigation: " << ex.what() << "\n";
+      return 2;
+    }
+    localization_fisheye.heading0.enabled = true;
+  }
+  bool image_saved = fisheye_image.empty();
+  auto save_frame = [&](double t, const cv::Mat& image, const cotton_rover::perception::RowHeading& h) {
+    if (image_saved || t < 20.0 || !h.valid) return;
+    image_saved = true;
+    const cotton_rover::perception::RowHeadingEstimator est(fisheye_options.camera, fisheye_options.row_heading);
+    cv::imwrite(fisheye_image + "_view.png", image);
+    cv::imwrite(fisheye_image + "_top.png", est.topDown(image));
+    std::printf("wrote %s_view.png and %s_top.png (t = %.1f s, row direction %.1f mrad, std %.1f mrad)\n",
+                fisheye_image.c_str(), fisheye_image.c_str(), t, h.relative_yaw * 1e3, std::sqrt(h.variance) * 1e3);
+  };
   if (table == "prelim") return runPrelim(scenario, config, sets, path_choice, opt, json);
 
   Setup s;
@@ -546,26 +591,45 @@ int main(int argc, char** argv) {
   if (!timeout_given)  // long fields: four times the time at cruise speed, at least 900 s
     opt.timeout = std::max(900.0, 4.0 * s.path->length() / std::max(0.05, s.nav.navigator.speed.cruise_speed));
   opt.keep_trace = true;
-  std::vector<ev::RunResult> runs;
+  std::vector<ev::RunResult> runs, runs_fisheye;
   std::vector<int> seeds;
   const int base_seed = s.world.seed;
   bool all_finished = true;
+  ev::RunOptions opt_fisheye = opt;
+  opt_fisheye.localization = &localization_fisheye;
+  opt_fisheye.fisheye = &fisheye_options;
+  opt_fisheye.fisheye_frame = save_frame;
   for (int k = 0; k < static_cast<int>(seeds_d); ++k) {
     Setup sk = s;
     sk.world.seed = base_seed + k;
     if (k > 0) std::printf("\n== seed %d\n", sk.world.seed);
-    try {
-      runs.push_back(ev::runNavigation(sk.world, sk.nav, sk.path, opt));
-    } catch (const std::exception& ex) {
-      std::cerr << "evaluate navigation: " << ex.what() << "\n";
-      return 1;
+    for (int variant = 0; variant < 2; ++variant) {
+      const bool with = variant == 1;
+      if ((with && fisheye == "off") || (!with && fisheye == "on")) continue;
+      if (fisheye == "both") std::printf("\n-- %s the fisheye row heading\n", with ? "with" : "without");
+      try {
+        (with ? runs_fisheye : runs).push_back(ev::runNavigation(sk.world, sk.nav, sk.path, with ? opt_fisheye : opt));
+      } catch (const std::exception& ex) {
+        std::cerr << "evaluate navigation: " << ex.what() << "\n";
+        return 1;
+      }
+      const ev::RunResult& last = (with ? runs_fisheye : runs).back();
+      printTable2(sk, last, scenario, with ? opt_fisheye : opt, sets);
+      all_finished = all_finished && last.finished;
+      std::fflush(stdout);
     }
     seeds.push_back(sk.world.seed);
-    printTable2(sk, runs.back(), scenario, opt, sets);
-    all_finished = all_finished && runs.back().finished;
-    std::fflush(stdout);
   }
-  if (runs.size() > 1) printSummary(seeds, runs, opt);
+  if (fisheye == "on") runs.swap(runs_fisheye);
+  if (seeds.size() > 1) {
+    if (fisheye == "both") std::printf("\n== without the fisheye row heading\n");
+    printSummary(seeds, runs, fisheye == "on" ? opt_fisheye : opt);
+    if (fisheye == "both") {
+      std::printf("\n== with the fisheye row heading (%s)\n", fisheye_file.c_str());
+      printSummary(seeds, runs_fisheye, opt_fisheye);
+    }
+  }
+  if (fisheye == "both") std::printf("%s", ev::formatFisheyeComparison(runs, runs_fisheye).c_str());
   const ev::RunResult& r = runs.front();
   if (!json.empty() && !writeJson(json, s, runs, seeds, scenario, config, opt, sets)) {
     std::cerr << "evaluate navigation: cannot write " << json << "\n";

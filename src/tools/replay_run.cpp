@@ -387,7 +387,7 @@ int runReplay(const std::vector<std::string>& args, std::ostream& out, std::ostr
       << std::setprecision(6) << (seconds > 0.0 ? read / seconds : 0.0) << " messages/s\n";
   if (loc_stack) {
     const auto& f = loc_stack->replayer().filter();
-    const char* names[localization::kSensorCount] = {"imu0", "imu1", "odom0", "gps0"};
+    const char* const* names = localization::kSensorNames;
     for (int i = 0; i < localization::kSensorCount; ++i) {
       const auto& m = f.monitor(static_cast<localization::SensorId>(i));
       if (m.accepted() + m.rejected() == 0) continue;

@@ -14,6 +14,7 @@
 #include "cotton_rover/demo/drive_demo.h"
 #include "cotton_rover/demo/harvest_demo.h"
 #include "cotton_rover/demo/navigation_demo.h"
+#include "cotton_rover/eval/navigation_run.h"
 #include "cotton_rover/gps/gpsd_reports.h"
 #include "cotton_rover/hardware/bridge_params.h"
 #include "cotton_rover/hardware/fake_hardware_params.h"
@@ -79,6 +80,7 @@ checkers() {
           {"drive_bridge.yaml", checkFile<cotton_rover::hardware::DriveBridgeParams>},
           {"fake_hardware.yaml", checkFile<cotton_rover::hardware::FakeHardwareParams>},
           {"field_sim.yaml", checkFile<cotton_rover::sim::SimRunParams>},
+          {"fisheye.yaml", checkFile<cotton_rover::eval::FisheyeOptions>},
           {"gps.yaml", checkFile<cotton_rover::gps::GpsParams>},
           {"harvest.yaml", checkFile<cotton_rover::task::HarvestNodeConfig>},
           {"localization.yaml", checkFile<cotton_rover::localization::LocalizationParams>},

@@ -20,15 +20,19 @@
 /// ground truth (a tuning aid), optionally with Gaussian noise.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "cotton_rover/control/navigator.h"
 #include "cotton_rover/control/path.h"
+#include "cotton_rover/common/fisheye_model.h"
 #include "cotton_rover/common/wheel_odometry.h"
 #include "cotton_rover/eval/error_stats.h"
 #include "cotton_rover/localization/dual_filter.h"
+#include "cotton_rover/perception/row_heading.h"
+#include "cotton_rover/sim/fisheye_view.h"
 #include "cotton_rover/sim/world.h"
 
 namespace cotton_rover {
@@ -52,6 +56,27 @@ std::vector<std::string> checkPathAgainstScenario(const control::Path& path,
                                                   const control::NavigationConfig& nav,
                                                   double tolerance = 0.05);
 
+/// The fisheye row heading in the loop (config/fisheye.yaml): the simulator's fisheye view from
+/// the true pose, the row heading estimator on it, and the yaw it gives with the path's row
+/// heading (control::rowYaw at the filter's pose) fused by the global filter as heading0.
+struct FisheyeOptions {
+  common::FisheyeCameraParams camera;
+  sim::FisheyeViewParams view;
+  perception::RowHeadingParams row_heading;
+  double max_distance = 0.5;   ///< the filter's pose must be this close to a row segment [m]
+  double end_margin = 0.0;     ///< ... and this far from its ends [m]
+
+  template <class V>
+  void visit(V& v) {
+    v.group("camera", camera);
+    v.group("view", view);
+    v.group("row_heading", row_heading);
+    v.number("max_distance", max_distance, 0.01, 10.0, "m", "largest pose distance to a row segment");
+    v.number("end_margin", end_margin, 0.0, 100.0, "m", "no fusion this close to a row's ends");
+  }
+  std::vector<std::string> validate() const;
+};
+
 /// Options of one run.
 struct RunOptions {
   double timeout = 900.0;         ///< give up after this much simulated time [s]
@@ -65,6 +90,22 @@ struct RunOptions {
   const localization::LocalizationParams* localization = nullptr;
   common::WheelOdometryParams wheel_odometry;  ///< /wheel_odom from the encoders, with `localization`
   double localization_warmup = 10.0;  ///< longest wait for the first fused fix, standing [s]
+  /// Fisheye row heading in the loop; null = off.  Needs `localization` with heading0 enabled.
+  const FisheyeOptions* fisheye = nullptr;
+  /// Called with each fisheye frame and its estimate (figures); may be empty.
+  std::function<void(double, const cv::Mat&, const perception::RowHeading&)> fisheye_frame;
+};
+
+/// What the fisheye row heading did in a run.
+struct FisheyeStats {
+  long frames = 0;          ///< images rendered
+  long estimates = 0;       ///< valid row directions
+  long fused = 0;           ///< accepted by the global filter
+  long rejected = 0;        ///< offered, not accepted (gate, not ready)
+  double error_rms = 0.0;   ///< estimate - true relative direction, valid estimates [rad]
+  double error_max = 0.0;   ///< [rad]
+  double cpu_seconds = 0.0; ///< rendering + estimation
+  double imu_yaw_offset[2] = {0.0, 0.0};  ///< learned IMU yaw offsets at the end [rad]
 };
 
 /// One control step, for CSV output and plots.
@@ -82,6 +123,7 @@ struct TraceRow {
   double error = 0.0;                  ///< true closest distance to the path (tracked window) [m]
   double global_error = 0.0;           ///< true closest distance to any part of the path [m]
   double pose_error = 0.0;             ///< |steering pose - true base_link|, horizontal [m]
+  double yaw_error = 0.0;              ///< steering pose yaw - true yaw [rad]
   double along = 0.0;                  ///< true tracked arc length [m]
   int segment_index = 0;
   bool sampled = false;                ///< counted in the statistics
@@ -105,6 +147,8 @@ struct RunResult {
   double wall_seconds = 0.0;      ///< CPU time of the run
   bool localization = false;      ///< steered on the global filter's pose
   ErrorStats pose_error;          ///< |steering pose - true base_link| over the counted steps [m]
+  bool fisheye = false;           ///< the fisheye row heading was fused
+  FisheyeStats fisheye_stats;
   std::vector<ErrorSample> samples;   ///< counted steps
   std::vector<SegmentStats> table;    ///< segmentTable(samples, path)
   std::vector<TraceRow> trace;

@@ -22,6 +22,30 @@
 namespace cotton_rover {
 namespace localization {
 
+/// The IMU compass offsets learned from the heading input (heading0): each IMU's yaw minus the
+/// heading measurement, a random constant per IMU (a scalar Kalman filter), subtracted from that
+/// IMU's yaw before the global filter fuses it.  The compasses' calibration error (a constant
+/// few hundredths of a radian) otherwise pins the global yaw, and dead reckoning through a GPS
+/// outage drifts sideways by distance x that error.
+struct ImuYawOffsetParams {
+  bool enabled = true;            ///< learn and apply the offsets (only while heading0 is fused)
+  double sigma = 0.1;             ///< prior std of each offset [rad]
+  double random_walk = 1e-4;      ///< random walk of the offsets [rad/sqrt(s)]
+  double imu_noise = 0.01;        ///< std of the IMU yaw's white noise (not its offset) [rad]
+  double rejection_threshold = 5.0;  ///< Mahalanobis gate of an offset update [sigma]
+  double max_age = 0.2;           ///< the IMU yaw used is at most this older than the heading [s]
+
+  template <class V>
+  void visit(V& v) {
+    v.flag("enabled", enabled, "learn the IMU yaw offsets from heading0 and apply them in the global filter");
+    v.number("sigma", sigma, 1e-6, 1.0, "rad", "prior std of each offset");
+    v.number("random_walk", random_walk, 0.0, 1.0, "rad/sqrt(s)", "random walk of the offsets");
+    v.number("imu_noise", imu_noise, 1e-6, 1.0, "rad", "IMU yaw white noise std");
+    v.number("rejection_threshold", rejection_threshold, 0.1, 1e9, "sigma", "gate of an offset update");
+    v.number("max_age", max_age, 0.001, 10.0, "s", "largest IMU yaw age at a heading sample");
+  }
+};
+
 /// Everything in config/localization.yaml (and config/localization_jackal.yaml).
 struct LocalizationParams {
   std::string map_frame = "map";
@@ -35,6 +59,10 @@ struct LocalizationParams {
   FilterParams local;
   FilterParams global;
   SensorParams imu0, imu1, odom0, gps0;
+  /// Yaw measurements in map (the fisheye row heading: the path's row heading + the measured
+  /// row direction relative to the rover), global filter only; off by default.
+  SensorParams heading0 = defaultHeadingParams();
+  ImuYawOffsetParams imu_yaw_offset;
   NavSatParams navsat;
   ParameterFilterParams parameter_estimation;
 
@@ -54,15 +82,31 @@ struct LocalizationParams {
     v.group("imu1", imu1);
     v.group("odom0", odom0);
     v.group("gps0", gps0);
+    v.group("heading0", heading0);
+    v.group("imu_yaw_offset", imu_yaw_offset);
     v.group("navsat", navsat);
     v.group("parameter_estimation", parameter_estimation);
   }
   std::vector<std::string> validate() const;
+  /// heading0's defaults: disabled, yaw only, global only, gated at 5 sigma.
+  static SensorParams defaultHeadingParams();
 };
 
 /// Which input a sample comes from.
-enum class SensorId : int { kImu0 = 0, kImu1 = 1, kOdom0 = 2, kGps0 = 3 };
-constexpr int kSensorCount = 4;
+enum class SensorId : int { kImu0 = 0, kImu1 = 1, kOdom0 = 2, kGps0 = 3, kHeading0 = 4 };
+constexpr int kSensorCount = 5;
+/// Parameter group names by SensorId ("imu0", ..., "heading0").
+extern const char* const kSensorNames[kSensorCount];
+
+/// A yaw measurement of base_link in map (heading0).
+struct HeadingSample {
+  double stamp = 0.0;
+  double yaw = 0.0;        ///< [rad]
+  double variance = 0.0;   ///< [rad^2]
+  /// The measurement is a line's direction (defined mod pi, as a crop row's): the filter takes
+  /// yaw + k pi nearest its own yaw.
+  bool axial = false;
+};
 
 /// Outcome of one sample in each filter (kDisabled when that filter does not use the sensor).
 struct FilterOutcome {
@@ -86,6 +130,12 @@ class DualFilter {
   FilterOutcome addImu(int index, const ImuSample& imu);
   FilterOutcome addOdometry(const OdomSample& odom);
   FilterOutcome addFix(const FixSample& fix);
+  /// Fuse a yaw measurement in the global filter (heading0; gated) and, with imu_yaw_offset
+  /// enabled, update the IMU compass offsets from it.
+  FilterOutcome addHeading(const HeadingSample& heading);
+  /// Learned yaw offset of IMU `index` (0 until heading0 samples arrive) and its variance.
+  double imuYawOffset(int index) const { return yaw_offset_[index == 1 ? 1 : 0]; }
+  double imuYawOffsetVariance(int index) const { return yaw_offset_var_[index == 1 ? 1 : 0]; }
   /// Predict both filters to `stamp` (output time of the node); no measurement involved.
   void predictTo(double stamp);
 
@@ -131,6 +181,12 @@ class DualFilter {
   double last_gyro_stamp_[2] = {-1e300, -1e300};
   double last_odom_stamp_ = -1e300;
   Eigen::Vector3d last_gps_position_ = Eigen::Vector3d::Zero();
+  double last_imu_yaw_[2] = {0.0, 0.0};            ///< raw yaw of each IMU's last sample [rad]
+  double last_imu_yaw_stamp_[2] = {-1e300, -1e300};
+  double yaw_offset_[2] = {0.0, 0.0};              ///< learned IMU yaw offsets [rad]
+  double yaw_offset_var_[2] = {0.0, 0.0};
+  double yaw_offset_stamp_[2] = {-1e300, -1e300};  ///< last offset update
+  bool yaw_offset_active_ = false;                 ///< a heading0 sample updated the offsets
   double last_precise_fix_ = -std::numeric_limits<double>::infinity();  ///< stamp of the last fused RTK-fixed fix
 };
 

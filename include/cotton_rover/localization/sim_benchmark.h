@@ -93,8 +93,8 @@ struct ReplayResult {
   double final_scale = 1.0;             ///< parameter filter's odometry scale
   double final_gyro_bias_z[2] = {0.0, 0.0};
   long parameter_updates = 0;
-  long accepted[kSensorCount] = {0, 0, 0, 0};
-  long rejected[kSensorCount] = {0, 0, 0, 0};
+  long accepted[kSensorCount] = {};
+  long rejected[kSensorCount] = {};
   bool all_finite = true;
 };
 

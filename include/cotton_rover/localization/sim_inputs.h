@@ -56,6 +56,9 @@ class SimLocalizer {
   void add(const std::vector<sim::ImuSample>& imu, const std::vector<sim::GpsSample>& gps,
            const std::vector<sim::DriveControllerStatus>& drive);
 
+  /// A yaw measurement (heading0, e.g. the fisheye row heading), in stamp order with add().
+  FilterOutcome addHeading(const HeadingSample& heading);
+
   /// The global filter's base_link in map, predicted to `stamp`: x, y [m], yaw [rad]; false
   /// before a fix was fused or when the estimate is not finite.
   bool pose(double stamp, Eigen::Vector3d& x_y_yaw);
