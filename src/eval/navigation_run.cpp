@@ -123,8 +123,8 @@ std::vector<std::string> checkPathAgainstScenario(const control::Path& path,
 
 std::vector<std::string> FisheyeOptions::validate() const {
   auto errors = common::validateParams(*this);
-  for (const auto& e : view.validate()) errors.push_back("view/" + e);
-  for (const auto& e : row_heading.validate()) errors.push_back("row_heading/" + e);
+  for (const auto& e : view.consistency()) errors.push_back("view/" + e);
+  for (const auto& e : row_heading.consistency()) errors.push_back("row_heading/" + e);
   return errors;
 }
 

@@ -6,7 +6,8 @@
 //   /odometry/local (odom), /odometry/global (map), /odometry/gps (map, the fix as a base_link
 //   position before fusion), /gps/filtered (NavSatFix of the fused position),
 //   localization/model_parameters (ModelParameters), TF odom->base_link and map->odom,
-//   /diagnostics (one status per sensor).
+//   /diagnostics (one status per sensor).  Optional heading0 input (/row_heading/yaw,
+//   PoseWithCovarianceStamped: the fisheye row heading), off by default.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/Odometry.h>
@@ -75,6 +76,16 @@ class LocalizationNode {
             enqueue(it.fix.stamp, it);
           },
           ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
+    if (params_.heading0.enabled)  // the fisheye row heading (off by default)
+      subs_.push_back(nh.subscribe<geometry_msgs::PoseWithCovarianceStamped>(
+          params_.heading0.topic, 20,
+          [this](const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& m) {
+            Item it;
+            it.kind = 4;
+            it.heading = conv::fromMsg(*m);
+            enqueue(it.heading.stamp, it);
+          },
+          ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
 
     local_pub_ = nh.advertise<nav_msgs::Odometry>("/odometry/local", 20);
     global_pub_ = nh.advertise<nav_msgs::Odometry>("/odometry/global", 20);
@@ -102,10 +113,11 @@ class LocalizationNode {
 
  private:
   struct Item {
-    int kind = 0;  // 0, 1 IMU index; 2 odometry; 3 fix
+    int kind = 0;  // 0, 1 IMU index; 2 odometry; 3 fix; 4 heading
     loc::ImuSample imu;
     loc::OdomSample odom;
     loc::FixSample fix;
+    loc::HeadingSample heading;
   };
 
   void push(int imu_index, const loc::ImuSample& s) {
@@ -149,6 +161,10 @@ class LocalizationNode {
         id = loc::SensorId::kOdom0;
         resolveMount(id);
         out = filter_.addOdometry(item.odom);
+        break;
+      case 4:
+        id = loc::SensorId::kHeading0;
+        out = filter_.addHeading(item.heading);
         break;
       default:
         id = loc::SensorId::kGps0;

@@ -76,10 +76,17 @@ double fractionVariance(const std::vector<double>& veg, const std::vector<double
 
 }  // namespace
 
-std::vector<std::string> RowHeadingParams::validate() const {
-  auto errors = common::validateParams(*this);
+std::vector<std::string> RowHeadingParams::consistency() const {
+  std::vector<std::string> errors;
   if (ahead_max <= ahead_min) errors.push_back("ahead_max must exceed ahead_min");
   if (max_vegetation <= min_vegetation) errors.push_back("max_vegetation must exceed min_vegetation");
+  return errors;
+}
+
+std::vector<std::string> RowHeadingParams::validate() const {
+  auto errors = common::validateParams(*this);
+  const auto more = consistency();
+  errors.insert(errors.end(), more.begin(), more.end());
   return errors;
 }
 

@@ -30,10 +30,17 @@ uint8_t toByte(double v) { return static_cast<uint8_t>(std::max(0.0, std::min(25
 
 }  // namespace
 
-std::vector<std::string> FisheyeViewParams::validate() const {
-  auto errors = common::validateParams(*this);
+std::vector<std::string> FisheyeViewParams::consistency() const {
+  std::vector<std::string> errors;
   if (canopy_scale_max < canopy_scale_min)
     errors.push_back("canopy_scale_max = " + std::to_string(canopy_scale_max) + " is below canopy_scale_min");
+  return errors;
+}
+
+std::vector<std::string> FisheyeViewParams::validate() const {
+  auto errors = common::validateParams(*this);
+  const auto more = consistency();
+  errors.insert(errors.end(), more.begin(), more.end());
   return errors;
 }
 

@@ -78,6 +78,7 @@ int usage(const std::string& error) {
          "  --fisheye   on: fuse the fisheye row heading (heading0, config/fisheye.yaml) in the\n"
          "              global filter; both: every seed without, then with it, and both summaries;\n"
          "              off (default)\n"
+         "              (--json, --csv: the runs without it)\n"
          "  --fisheye-image  write PREFIX_view.png and PREFIX_top.png: the first fisheye frame with a\n"
          "              row direction after 20 s and its top-down reprojection\n";
   return 2;
@@ -306,7 +307,8 @@ bool writeJson(const std::string& file, const Setup& s, const std::vector<ev::Ru
   o << "],\n  \"path\": " << jsonString(s.path_description) << ",\n  \"path_length\": "
     << r.path_length << ",\n  \"pose_source\": \"" << (r.localization ? "global_filter" : "ground_truth")
     << "\",\n  \"pose_noise\": " << opt.pose_noise << ",\n  \"localization\": "
-    << (r.localization ? "true" : "false") << ",\n  \"pose_error\": " << jsonStats(r.pose_error)
+    << (r.localization ? "true" : "false") << ",\n  \"fisheye\": " << (r.fisheye ? "true" : "false")
+    << ",\n  \"pose_error\": " << jsonStats(r.pose_error)
     << ",\n  \"finished\": "
     << (r.finished ? "true" : "false") << ",\n  \"final_state\": " << jsonString(r.final_state)
     << ",\n  \"message\": " << jsonString(r.message) << ",\n  \"duration\": " << r.duration

@@ -179,6 +179,63 @@ TEST(EvalRun, StraightPathLockStepFinishesWithSmallError) {
               all.mean, all.max, r.wall_seconds);
 }
 
+#ifdef COTTON_ROVER_SOURCE_DIR
+TEST(EvalRun, FisheyeRowHeadingBridgesAGpsOutage) {
+  // Along row 0 of the default field (2 rows of 18.5 m), no fix for x = 5..9 m: the compasses'
+  // 30 mrad calibration error makes the dead reckoning drift; the fisheye row heading removes it.
+  cs::WorldParams world;
+  world.camera.enabled = false;
+  world.start_pose = {-1.0, 0.0, 0.0};
+  cs::GpsZone outage;
+  outage.name = "outage";
+  outage.polygon = {5.0, -0.45, 9.0, 0.45};
+  outage.fix = "none";
+  outage.dropout_probability = 1.0;
+  world.gps_zones.push_back(outage);
+  cc::NavigationConfig nav;
+  cotton_rover::localization::LocalizationParams loc;
+  const std::string dir = std::string(COTTON_ROVER_SOURCE_DIR) + "/config/";
+  ASSERT_TRUE(cm::loadParams(cm::YamlParamReader::fromFile(dir + "localization.yaml"), loc).empty());
+  ev::FisheyeOptions fisheye;
+  ASSERT_TRUE(cm::loadParams(cm::YamlParamReader::fromFile(dir + "fisheye.yaml"), fisheye).empty());
+  ASSERT_TRUE(fisheye.validate().empty());
+  const auto path = std::make_shared<cc::Path>(straightPath(15.0));
+  ev::RunOptions opt;
+  opt.timeout = 120.0;
+  opt.localization = &loc;
+  const ev::RunResult without = ev::runNavigation(world, nav, path, opt);
+  EXPECT_THROW(  // heading0 must be on
+      {
+        ev::RunOptions bad = opt;
+        bad.fisheye = &fisheye;
+        ev::runNavigation(world, nav, path, bad);
+      },
+      std::invalid_argument);
+  auto loc_on = loc;
+  loc_on.heading0.enabled = true;
+  opt.localization = &loc_on;
+  opt.fisheye = &fisheye;
+  const ev::RunResult with = ev::runNavigation(world, nav, path, opt);
+  ASSERT_TRUE(without.finished && with.finished);
+  EXPECT_FALSE(without.fisheye);
+  ASSERT_TRUE(with.fisheye);
+  const ev::FisheyeStats& f = with.fisheye_stats;
+  EXPECT_GT(f.fused, 100);
+  EXPECT_LT(f.error_rms, 0.03);
+  EXPECT_NEAR(f.imu_yaw_offset[0], 0.03, 0.01);  // the simulated compass bias
+  const ev::ErrorStats a = ev::outageStats(without), b = ev::outageStats(with);
+  const ev::ErrorStats ya = ev::outageYawStats(without), yb = ev::outageYawStats(with);
+  ASSERT_GT(a.count, 100u);
+  EXPECT_GT(ya.mean, 0.02);
+  EXPECT_LT(yb.mean, 0.01);
+  EXPECT_LT(b.max, 0.5 * a.max);
+  EXPECT_NE(ev::formatFisheye(with).find("fused"), std::string::npos);
+  EXPECT_TRUE(ev::formatFisheye(without).empty());
+  std::printf("outage max without %.3f m, with the fisheye %.3f m; yaw error %.1f / %.1f mrad; %ld fused\n", a.max,
+              b.max, ya.mean * 1e3, yb.mean * 1e3, f.fused);
+}
+#endif
+
 TEST(EvalRun, RefusesAnInvalidPath) {
   cs::WorldParams world;
   world.camera.enabled = false;

@@ -4,6 +4,7 @@
 /// the offline tools (evaluate_localization, replay_bag); the core .cpp files stay ROS-free.
 /// Users need the package's generated messages (ModelParameters).
 
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <sensor_msgs/Imu.h>
@@ -77,6 +78,18 @@ inline FixSample fromMsg(const sensor_msgs::NavSatFix& msg) {
   s.altitude = msg.altitude;
   s.covariance = matrix3(msg.position_covariance);
   s.covariance_type = msg.position_covariance_type;
+  return s;
+}
+
+/// heading0 (/row_heading/yaw): the yaw of the orientation and its variance (covariance[35]).
+/// A crop row's direction is a line's: the filter resolves it mod pi (axial).
+inline HeadingSample fromMsg(const geometry_msgs::PoseWithCovarianceStamped& msg) {
+  HeadingSample s;
+  s.stamp = msg.header.stamp.toSec();
+  const auto& q = msg.pose.pose.orientation;
+  s.yaw = rpyFromQuaternion(Eigen::Quaterniond(q.w, q.x, q.y, q.z)).z();
+  s.variance = msg.pose.covariance[35];
+  s.axial = true;
   return s;
 }
 

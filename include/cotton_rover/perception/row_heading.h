@@ -63,6 +63,8 @@ struct RowHeadingParams {
     v.number("std_scale", std_scale, 0.1, 100.0, "", "std scale on the fit error");
   }
   std::vector<std::string> validate() const;
+  /// The checks across keys (validate() = the ranges + these).
+  std::vector<std::string> consistency() const;
 };
 
 /// One estimate.

@@ -50,6 +50,8 @@ struct FisheyeViewParams {
     v.number("noise", noise, 0.0, 50.0, "grey levels", "pixel noise std");
   }
   std::vector<std::string> validate() const;
+  /// The checks across keys (validate() = the ranges + these).
+  std::vector<std::string> consistency() const;
 };
 
 /// Renders the fisheye view of a field.
