@@ -233,7 +233,7 @@ RowHeading RowHeadingEstimator::estimate(const cv::Mat& bgr) const {
   const double peak_max = *std::max_element(bins.begin(), bins.end());
   const int half = std::max(1, static_cast<int>(std::round(params_.band_half_width / params_.bin)));
   const double s0 = std::sin(angle0), c0 = std::cos(angle0);
-  double info = 0.0, weighted = 0.0;
+  double info = 0.0;
   for (int k = 0; k < static_cast<int>(bins.size()); ++k) {
     if (bins[k] < 0.25 * peak_max) continue;
     bool is_max = true;
@@ -255,7 +255,6 @@ RowHeading RowHeadingEstimator::estimate(const cv::Mat& bgr) const {
     const double residual = std::max(1e-6, (syy - slope * sxy) / std::max(1.0, n - 2.0));
     const double w = sxx / residual;  // 1 / standard error^2 of the slope
     info += w;
-    weighted += w * slope;
     ++out.rows;
   }
   if (out.rows == 0 || !(info > 0.0)) {
@@ -264,7 +263,6 @@ RowHeading RowHeadingEstimator::estimate(const cv::Mat& bgr) const {
   }
   // The estimate is the search's (the line fits' slopes are biased where the grid's outline cuts
   // a band); the fits' scatter gives its uncertainty.
-  (void)weighted;
   double yaw = angle0;
   yaw = std::remainder(yaw, M_PI);  // a line: direction mod pi
   const double std_dev = std::max(params_.min_std, params_.std_scale * std::sqrt(1.0 / info));

@@ -6,8 +6,8 @@
 /// the rover (a top-down grid), vegetation is segmented by the excess-green index
 /// (ExG = 2g - r - b on chromaticities, Otsu threshold, with a floor), and the dominant row
 /// direction is the angle whose lateral projection of the vegetation cells is sharpest (a
-/// Radon-style search, refined by a parabola), then refined again by a least-squares line fit
-/// through each row band.  A horizontal plane at any height keeps line directions (central
+/// Radon-style search, refined by a parabola); least-squares line fits through the row bands
+/// give its uncertainty.  A horizontal plane at any height keeps line directions (central
 /// projection from the point under the camera), so the canopy height need not be exact.
 /// ROS-free (OpenCV, Eigen).
 
