@@ -369,7 +369,8 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
 
   # Every launch file parses and names only existing packages and files.
-  roslaunch_add_file_check(launch IGNORE_UNSET_ARGS)
+  # (DISPLAY unset: headless, as CI; operator.launch starts rviz only with a display)
+  roslaunch_add_file_check(launch IGNORE_UNSET_ARGS DISPLAY=)
 
   # Unit tests: gtest, no roscore.  COTTON_ROVER_SOURCE_DIR lets them find config/.
   catkin_add_gtest(test_common
@@ -647,4 +648,65 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_preflight_sim ${catkin_LIBRARIES})
   add_dependencies(test_preflight_sim preflight drive_bridge manipulator_bridge fake_hardware harvest
     localization wheel_odometry)
+endif()
+
+# ---------------------------------------------------------------- operator's view (issue 18)
+# operator_view: the status page's model, JSON, page, token check and wrong-token limiter, and the
+# rviz view's track and texts (ROS-free, no HTTP library)
+add_library(${PROJECT_NAME}_operator_view
+  src/operator_view/access.cpp
+  src/operator_view/markers.cpp
+  src/operator_view/page.cpp
+  src/operator_view/status.cpp
+  src/operator_view/status_page.cpp
+)
+target_link_libraries(${PROJECT_NAME}_operator_view ${PROJECT_NAME}_common ${PROJECT_NAME}_task)
+
+# Debian's cpp-httplib (libcpp-httplib-dev) is a compiled library built with OpenSSL, zlib and
+# brotli: its header must be read with the same CPPHTTPLIB_* macros (pkg-config's cflags), else
+# httplib::Request's layout differs from the library's.  Without it (Ubuntu 20.04 has no package),
+# upstream's single header-only httplib.h on the include path does (no library, no macros).  The
+# page itself is plain HTTP.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CPP_HTTPLIB IMPORTED_TARGET cpp-httplib)
+find_package(Threads REQUIRED)
+if(CPP_HTTPLIB_FOUND)
+  set(status_page_httplib PkgConfig::CPP_HTTPLIB)
+else()
+  find_path(HTTPLIB_INCLUDE_DIR httplib.h)
+  if(NOT HTTPLIB_INCLUDE_DIR)
+    message(FATAL_ERROR "status_page needs cpp-httplib: apt-get install libcpp-httplib-dev, or put "
+                        "upstream's header-only httplib.h (github.com/yhirose/cpp-httplib) on the include path")
+  endif()
+  set(status_page_httplib Threads::Threads)
+endif()
+
+add_executable(status_page src/nodes/status_page_node.cpp)
+target_link_libraries(status_page ${PROJECT_NAME}_operator_view ${PROJECT_NAME}_control
+  ${status_page_httplib} ${catkin_LIBRARIES})
+if(NOT CPP_HTTPLIB_FOUND)
+  target_include_directories(status_page SYSTEM PRIVATE ${HTTPLIB_INCLUDE_DIR})
+endif()
+add_dependencies(status_page ${PROJECT_NAME}_generate_messages_cpp)
+
+add_executable(operator_markers src/nodes/operator_markers_node.cpp)
+target_link_libraries(operator_markers ${PROJECT_NAME}_operator_view ${catkin_LIBRARIES})
+add_dependencies(operator_markers ${PROJECT_NAME}_generate_messages_cpp)
+
+install(TARGETS ${PROJECT_NAME}_operator_view
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
+)
+install(TARGETS status_page operator_markers RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_operator_view
+    test/unit/test_operator_access.cpp
+    test/unit/test_operator_page.cpp
+    test/unit/test_operator_status.cpp
+  )
+  target_link_libraries(test_operator_view ${PROJECT_NAME}_operator_view ${PROJECT_NAME}_gps GTest::gtest_main)
+  # config/status_page.yaml and config/operator_markers.yaml in the every-config test
+  target_link_libraries(test_configs ${PROJECT_NAME}_operator_view)
 endif()

@@ -26,8 +26,10 @@
   <arg if="$(eval demo == 'drive')" name="record_configs" value="$(find cotton_rover)/config/demo_drive.yaml"/>
   <arg unless="$(eval demo in ('harvest', 'navigation', 'drive'))" name="record_configs" value=""/>
 
+  <arg name="status_page" default="false" doc="serve the operator's status page on 127.0.0.1:8080 (docs/operator.md)"/>
   <include file="$(find cotton_rover)/launch/sim.launch">
     <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="status_page" value="$(arg status_page)"/>
     <arg name="hardware" value="$(arg hardware)"/>
     <arg name="camera" value="$(eval demo == 'harvest')"/>
     <arg name="realtime_factor" value="$(arg realtime_factor)"/>

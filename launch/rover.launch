@@ -15,7 +15,11 @@
      gps_baud); the IMUs and the stereo pair from any driver, named by imu1_topic ... right_info_topic
      (our consumers are remapped onto them), or started here with imu_driver:=phidgets /
      camera_driver:=zed.  preflight (launch/include/preflight.launch) checks the rover first and
-     the harvest refuses ~start until it passes; preflight:=false skips it for bench tests. -->
+     the harvest refuses ~start until it passes; preflight:=false skips it for bench tests.
+     The operator's status page (launch/include/status_page.launch, docs/operator.md) serves state,
+     counts, speed, faults and the GPS fix on status_page_bind (the rover's Wi-Fi address for a
+     phone; default config/status_page.yaml's 127.0.0.1), with pause / resume / stop for the holder
+     of the token in ~/.ros/cotton_rover/status_page_token; status_page:=false leaves it out. -->
 <launch>
   <arg name="rviz" default="false" doc="start rviz (needs a display)"/>
   <arg name="drive_port" default="/dev/ttyACM0" doc="serial port of the drive controller"/>
@@ -38,6 +42,9 @@
   <arg if="$(arg harvest)" name="record_harvest_configs" value="$(find cotton_rover)/config/navigation.yaml $(arg detector_config) $(find cotton_rover)/config/harvest.yaml"/>
   <arg unless="$(arg harvest)" name="record_harvest_configs" value=""/>
 
+  <arg name="status_page" default="true" doc="serve the operator's status page (docs/operator.md)"/>
+  <arg name="status_page_bind" default="" doc="IPv4 address of the status page: the rover's Wi-Fi address for a phone; empty = config/status_page.yaml's (127.0.0.1)"/>
+  <arg name="status_page_token_file" default="" doc="file with the page's command token; empty = config/status_page.yaml's (~/.ros/cotton_rover/status_page_token), none = read-only"/>
   <arg name="preflight" default="true" doc="run the pre-flight check; the harvest waits for it (false: bench tests)"/>
   <arg name="preflight_window" default="5.0" doc="pre-flight observation window [s]"/>
   <arg name="gps" default="true" doc="run gps_node on gpsd"/>
@@ -89,6 +96,11 @@
 
   <include file="$(find cotton_rover)/launch/include/common.launch">
     <arg name="rviz" value="$(arg rviz)"/>
+  </include>
+
+  <include if="$(arg status_page)" file="$(find cotton_rover)/launch/include/status_page.launch">
+    <arg name="bind" value="$(arg status_page_bind)"/>
+    <arg name="token_file" value="$(arg status_page_token_file)"/>
   </include>
 
   <include file="$(find cotton_rover)/launch/include/record.launch">

@@ -4,7 +4,9 @@
      hardware:=topic: field_sim's topic adapter takes the commands and publishes the statuses
      itself (no serial link; also the only way to run faster than real time).
      record:=true records the run as on the rover (launch/include/record.launch, docs/record.md),
-     with the scenario and the simulator's truth topics; default false (CI, the rostests). -->
+     with the scenario and the simulator's truth topics; default false (CI, the rostests).
+     status_page:=true serves the operator's status page as on the rover (docs/operator.md),
+     on status_page_bind (default 127.0.0.1) and status_page_port. -->
 <launch>
   <arg name="rviz" default="false" doc="start rviz (needs a display)"/>
   <arg name="scenario" default="paper_field.yaml" doc="file in config/scenarios/"/>
@@ -15,6 +17,10 @@
   <arg name="hardware" default="serial" doc="serial: fake_hardware + bridges over ptys; topic: field_sim's topic adapter"/>
   <arg name="drive_port" default="$(optenv ROS_HOME /tmp)/fake_drive" doc="symlink to the fake drive controller's pty (hardware:=serial)"/>
   <arg name="manipulator_port" default="$(optenv ROS_HOME /tmp)/fake_manipulator" doc="symlink to the fake manipulator controller's pty (hardware:=serial)"/>
+  <arg name="status_page" default="false" doc="serve the operator's status page (docs/operator.md)"/>
+  <arg name="status_page_bind" default="127.0.0.1" doc="IPv4 address of the status page"/>
+  <arg name="status_page_port" default="" doc="its TCP port; empty = config/status_page.yaml's (8080)"/>
+  <arg name="status_page_token_file" default="" doc="file with the page's command token; empty = config/status_page.yaml's, none = read-only"/>
   <arg name="record" default="false" doc="record the run (rosbag splits and run.yaml, docs/record.md)"/>
   <arg name="record_images" default="throttled" doc="images in the record: throttled (stereo pairs at 2 Hz) | full | none"/>
   <arg name="notes" default="" doc="notes for the run's run.yaml"/>
@@ -31,6 +37,12 @@
   <include file="$(find cotton_rover)/launch/include/common.launch">
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="use_sim_time" value="true"/>
+  </include>
+
+  <include if="$(arg status_page)" file="$(find cotton_rover)/launch/include/status_page.launch">
+    <arg name="bind" value="$(arg status_page_bind)"/>
+    <arg name="port" value="$(arg status_page_port)"/>
+    <arg name="token_file" value="$(arg status_page_token_file)"/>
   </include>
 
   <include file="$(find cotton_rover)/launch/include/record.launch">

@@ -108,6 +108,29 @@ inline HarvestState toMsg(const task::HarvestStatus& s, const ros::Time& stamp) 
   return m;
 }
 
+/// The inverse of toMsg(HarvestStatus) (the operator's view reads harvest/state back).
+inline task::HarvestStatus fromMsg(const HarvestState& m) {
+  task::HarvestStatus s;
+  s.state = m.state;
+  s.previous_state = m.previous_state;
+  s.last_outcome = m.last_outcome;
+  s.last_transition_reason = m.last_transition_reason;
+  s.last_transition_stamp = m.last_transition_stamp.toSec();
+  s.running = m.running;
+  s.paused = m.paused;
+  s.estop = m.estop;
+  s.fault = m.fault;
+  s.bolls_detected = m.bolls_detected;
+  s.bolls_attempted = m.bolls_attempted;
+  s.bolls_picked = m.bolls_picked;
+  s.bolls_failed = m.bolls_failed;
+  s.bolls_dropped = m.bolls_dropped;
+  s.bolls_uncertain = m.bolls_uncertain;
+  s.distance_travelled = m.distance_travelled;
+  s.elapsed = m.elapsed;
+  return s;
+}
+
 static_assert(int{HarvestEvent::WARNING} == int{task::HarvestEvent::kWarning} &&
                   int{HarvestEvent::PICK_CONFIRMED} == int{task::HarvestEvent::kPickConfirmed},
               "HarvestEvent.msg numbers the event types as task::HarvestEvent");

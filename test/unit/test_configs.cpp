@@ -18,6 +18,8 @@
 #include "cotton_rover/hardware/bridge_params.h"
 #include "cotton_rover/hardware/fake_hardware_params.h"
 #include "cotton_rover/localization/dual_filter.h"
+#include "cotton_rover/operator_view/access.h"
+#include "cotton_rover/operator_view/markers.h"
 #include "cotton_rover/perception/detector_config.h"
 #include "cotton_rover/preflight/preflight.h"
 #include "cotton_rover/sim/run_params.h"
@@ -85,9 +87,11 @@ checkers() {
           {"localization_jackal.yaml", checkFile<cotton_rover::localization::LocalizationParams>},
           {"manipulator_bridge.yaml", checkFile<cotton_rover::hardware::ManipulatorBridgeParams>},
           {"navigation.yaml", checkFile<cotton_rover::control::NavigationConfig>},
+          {"operator_markers.yaml", checkFile<cotton_rover::operator_view::OperatorMarkersParams>},
           {"path_recorder.yaml", checkFile<cotton_rover::control::PathRecorderConfig>},
           {"record.yaml", checkRecordConfig},
           {"preflight.yaml", checkFile<cotton_rover::preflight::PreflightParams>},
+          {"status_page.yaml", checkFile<cotton_rover::operator_view::StatusPageParams>},
           {"wheel_odometry.yaml", checkFile<cr::WheelOdometryParams>},
       };
   return table;
