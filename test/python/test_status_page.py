@@ -16,7 +16,7 @@ page (over the DevTools protocol on a pipe, no extra Python package) and:
 Over plain HTTP: no token / a wrong token 401 (service not called), the right one 200, a 6th wrong
 token 429 (then even the right one, no call); GET on a command 405.  A second node with
 token_file none: read-only (403, buttons disabled).  The token never appears in the node's output
-or its ROS log.  Waits on conditions, never on fixed sleeps.  Exit 0 = pass (~20 s).
+or its ROS log.  Waits on conditions, never on fixed sleeps.  Exit 0 = pass (~10 s).
 """
 
 import json
@@ -24,7 +24,6 @@ import os
 import select
 import shutil
 import signal
-import socket
 import subprocess
 import sys
 import tempfile
@@ -35,48 +34,29 @@ import urllib.request
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, HERE)
+from test_record import Failure, check, free_port, wait_for  # noqa: E402
+
 TOKEN = "field-token-" + os.urandom(8).hex()
 
 
-class Failure(Exception):
-    pass
-
-
-def check(cond, text):
-    if not cond:
-        raise Failure(text)
-
-
-def wait_for(cond, timeout, what):
-    end = time.monotonic() + timeout
-    last = None
-    while time.monotonic() < end:
-        try:
-            value = cond()
-        except Exception as e:  # noqa: BLE001 - retried until the timeout
-            value, last = None, e
-        if value:
-            return value
-        time.sleep(0.1)
-    raise Failure("timed out after %.0f s waiting for %s%s" % (timeout, what, " (%s)" % last if last else ""))
-
-
-def free_port():
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
-
-
 def http(method, url, headers=None, data=None):
-    """(status, body) of one request; HTTP errors are answers too."""
+    """(status, body) of one request; HTTP errors are answers too; (None, reason) when nothing
+    answers (not listening yet)."""
     req = urllib.request.Request(url, method=method, headers=headers or {}, data=data)
     try:
         with urllib.request.urlopen(req, timeout=10) as r:
             return r.status, r.read().decode()
     except urllib.error.HTTPError as e:
         return e.code, e.read().decode()
+    except OSError as e:
+        return None, str(e)
+
+
+def harvest_age(url):
+    """Age of harvest/state on the page's JSON, None while it has none."""
+    status, body = http("GET", url + "/api/status")
+    return json.loads(body)["harvest"]["age"] if status == 200 else None
 
 
 class FakeRover:
@@ -230,6 +210,16 @@ def start_node(tmp, name, args, procs):
 
 def main():
     tmp = tempfile.mkdtemp(prefix="test_status_page_")
+    try:
+        run(tmp)
+    except Failure as e:
+        raise Failure("%s (logs in %s)" % (e, tmp))
+    shutil.rmtree(tmp, ignore_errors=True)
+    print("status page: figures shown in headless Chromium, STOP without token 401 (not called), with token 200 "
+          "(called once), 5 wrong tokens 401 then 429, read-only 403; token in no log")
+
+
+def run(tmp):
     ros_port, page_port, ro_port = free_port(), free_port(), free_port()
     os.environ["ROS_MASTER_URI"] = "http://localhost:%d" % ros_port
     os.environ["ROS_LOG_DIR"] = os.path.join(tmp, "ros_log")
@@ -260,8 +250,7 @@ def main():
         start_node(tmp, "status_page_ro", [exe, "__name:=status_page_ro"], procs)
 
         wait_for(lambda: http("GET", base + "/")[0] == 200, 30, "the status page")
-        wait_for(lambda: json.loads(http("GET", base + "/api/status")[1])["harvest"]["age"] is not None, 20,
-                 "harvest/state on the page")
+        wait_for(lambda: harvest_age(base) is not None, 20, "harvest/state on the page")
 
         # ---------------------------------------------------------------- the page in Chromium
         browser = Chromium(os.path.join(tmp, "chromium"))
@@ -348,9 +337,6 @@ def main():
                 if TOKEN in f.read():
                     leaked.append(os.path.join(root, name))
     check(not leaked, "the token appears in %s" % leaked)
-    shutil.rmtree(tmp, ignore_errors=True)
-    print("status page: figures shown in headless Chromium, STOP without token 401 (not called), with token 200 "
-          "(called once), 5 wrong tokens 401 then 429, read-only 403; token in no log")
 
 
 if __name__ == "__main__":
