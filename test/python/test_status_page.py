@@ -16,7 +16,8 @@ page (over the DevTools protocol on a pipe, no extra Python package) and:
 Over plain HTTP: no token / a wrong token 401 (service not called), the right one 200, a 6th wrong
 token 429 (then even the right one, no call); GET on a command 405.  A second node with
 token_file none: read-only (403, buttons disabled).  The token never appears in the node's output
-or its ROS log.  Waits on conditions, never on fixed sleeps.  Exit 0 = pass (~10 s).
+or its ROS log.  Then launch/operator.launch rviz:=false: operator/markers carries the driven track
+(points 0.1 m apart in map), the two bolls with a stereo position, the nozzle and the state text.  Waits on conditions, never on fixed sleeps.  Exit 0 = pass (~10 s).
 """
 
 import json
@@ -64,7 +65,8 @@ class FakeRover:
 
     def __init__(self):
         import rospy
-        from cotton_rover.msg import HarvestEvent, HarvestState, NavigationStatus
+        from cotton_rover.msg import (BollDetection, BollDetectionArray, HarvestEvent, HarvestState,
+                                      ManipulatorStatus, NavigationStatus)
         from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
         from nav_msgs.msg import Odometry
         from sensor_msgs.msg import NavSatFix
@@ -81,6 +83,8 @@ class FakeRover:
             "gps": rospy.Publisher("/gps/fix", NavSatFix, queue_size=5),
             "odom": rospy.Publisher("/odometry/global", Odometry, queue_size=5),
             "diag": rospy.Publisher("/diagnostics", DiagnosticArray, queue_size=5),
+            "bolls": rospy.Publisher("/bolls/detections", BollDetectionArray, queue_size=5),
+            "arm": rospy.Publisher("/manipulator/status", ManipulatorStatus, queue_size=5),
         }
         s = HarvestState(state="HARVEST/FOLLOW", running=True, bolls_detected=11, bolls_attempted=9,
                          bolls_picked=7, bolls_failed=1, bolls_dropped=1, bolls_uncertain=0,
@@ -95,7 +99,14 @@ class FakeRover:
         o.twist.twist.linear.x = 0.35
         d = DiagnosticArray(status=[DiagnosticStatus(level=DiagnosticStatus.WARN, name="imu2",
                                                      message="rate low: 41 Hz")])
-        self.msgs = {"state": s, "nav": n, "gps": g, "odom": o, "diag": d}
+        b = BollDetectionArray(detections=[
+            BollDetection(id=1, position_valid=True), BollDetection(id=2, position_valid=True),
+            BollDetection(id=3, position_valid=False)])  # no stereo: not drawn
+        b.header.frame_id = "manipulator_link"
+        b.detections[0].position.x, b.detections[0].position.y, b.detections[0].position.z = 0.1, -0.2, 0.6
+        b.detections[1].position.x, b.detections[1].position.y, b.detections[1].position.z = 0.0, -0.4, 0.9
+        a = ManipulatorStatus(horizontal_position=0.2, vertical_position=0.5, vacuum=True)
+        self.msgs = {"state": s, "nav": n, "gps": g, "odom": o, "diag": d, "bolls": b, "arm": a}
         self.event = HarvestEvent(type=HarvestEvent.PICK_CONFIRMED, type_name="pick confirmed", boll_id=4,
                                   text="boll 4 in the hose")
         self.pubs["events"].publish(self.event)  # latched: the page's node gets it once
@@ -113,6 +124,7 @@ class FakeRover:
     def _run(self):
         while not self.stop_flag.is_set():
             now = self.rospy.Time.now()
+            self.msgs["odom"].pose.pose.position.x += 0.07  # 0.35 m/s at 5 Hz, the twist's speed
             for key, msg in self.msgs.items():
                 if hasattr(msg, "header"):
                     msg.header.stamp = now
@@ -216,7 +228,8 @@ def main():
         raise Failure("%s (logs in %s)" % (e, tmp))
     shutil.rmtree(tmp, ignore_errors=True)
     print("status page: figures shown in headless Chromium, STOP without token 401 (not called), with token 200 "
-          "(called once), 5 wrong tokens 401 then 429, read-only 403; token in no log")
+          "(called once), 5 wrong tokens 401 then 429, read-only 403; token in no log; operator.launch markers: track, "
+          "bolls, arm, state text")
 
 
 def run(tmp):
@@ -309,6 +322,28 @@ def run(tmp):
         check(browser.eval("document.getElementById('readonly').hidden") is False, "read-only note hidden")
         check(browser.eval("document.getElementById('stop').disabled") is True, "STOP enabled on a read-only page")
         check(rover.count("stop") == 1, "a read-only page called the harvest")
+
+        # ---------------------------------------------------------------- operator.launch (no rviz)
+        from visualization_msgs.msg import MarkerArray
+        latest = {}
+        rospy.Subscriber("/operator/markers", MarkerArray,
+                         lambda m: latest.update({k.ns + "/%d" % k.id: k for k in m.markers}))
+        start_node(tmp, "operator", ["roslaunch", os.path.join(REPO, "launch", "operator.launch"), "rviz:=false"],
+                   procs)
+        wait_for(lambda: len(getattr(latest.get("driven_track/0"), "points", [])) >= 3, 30,
+                 "a driven track of 3 points on operator/markers")
+        track = latest["driven_track/0"]
+        check(track.header.frame_id == "map", "track frame %s" % track.header.frame_id)
+        xs = [p.x for p in track.points]
+        check(all(b - a >= 0.1 - 1e-9 for a, b in zip(xs, xs[1:])), "track spacing: %s" % xs)
+        bolls = [(p.x, p.y, p.z) for p in latest["bolls/0"].points]
+        check(bolls == [(0.1, -0.2, 0.6), (0.0, -0.4, 0.9)], "bolls drawn (the one without stereo not): %s" % bolls)
+        nozzle = latest["arm/1"].pose.position
+        check((abs(nozzle.y + 0.2) < 1e-6, abs(nozzle.z - 0.5) < 1e-6, latest["arm/1"].color.g) == (True, True, 1.0),
+              "nozzle at %s" % nozzle)
+        text = latest["harvest_state/0"].text
+        check(text == "HARVEST/FOLLOW\nrunning  picked 7 of 9 attempted (1 failed, 1 dropped, 0 uncertain)",
+              "state text %r" % text)
     finally:
         if browser:
             browser.close()
