@@ -15,6 +15,6 @@ refresh_period: 1.0           # the page fetches the status this often [s], 0.2.
 stale_after: 3.0              # an input silent this long is listed as a problem [s], 0.5..600, default 3
 harvest_ns: /harvest          # the harvest node's services pause, resume, stop (std_srvs/Trigger), a global namespace, default /harvest
 service_timeout: 2.0          # wait this long for a harvest service before answering 503 [s], 0.1..30, default 2
-max_events: 8                 # latest harvest/events shown (boll detections left out), 0..100, default 8
+max_events: 8                 # latest harvest/events shown (picks, skips, faults, commands, warnings; not transitions nor detections), 0..100, default 8
 pose_topic: /odometry/global  # nav_msgs/Odometry whose twist is the speed shown, non-empty, default /odometry/global
 gps_topic: /gps/fix           # sensor_msgs/NavSatFix shown as the GPS fix, non-empty, default /gps/fix

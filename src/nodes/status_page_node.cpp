@@ -35,6 +35,10 @@ namespace ov = cotton_rover::operator_view;
 
 namespace {
 
+static_assert(cotton_rover::HarvestEvent::TRANSITION == 0 && cotton_rover::HarvestEvent::BOLL_DETECTED == 1 &&
+                  cotton_rover::HarvestEvent::PICK_STARTED == 2,
+              "operator_view::listedEvent follows HarvestEvent.msg's numbering");
+
 double wallNow() { return ros::WallTime::now().toSec(); }
 
 std::string expandHome(const std::string& path) {
@@ -90,8 +94,10 @@ void subscribe(ros::NodeHandle& nh, const ov::StatusPageParams& p, StatusModel& 
       }));
   subs.push_back(nh.subscribe<cotton_rover::HarvestEvent>(
       "harvest/events", 50, [&model](const cotton_rover::HarvestEvent::ConstPtr& m) {
-        if (m->type == cotton_rover::HarvestEvent::BOLL_DETECTED) return;  // too many to read
-        model.update([&](ov::RoverStatus& s) { ov::addEvent(s.events, m->type_name + ": " + m->text, model.maxEvents()); });
+        if (!ov::listedEvent(m->type)) return;
+        model.update([&](ov::RoverStatus& s) {
+          ov::addEvent(s.events, ov::eventLine(m->type_name, m->text), model.maxEvents());
+        });
       }));
   subs.push_back(nh.subscribe<cotton_rover::NavigationStatus>(
       "navigation/status", 5, [&model](const cotton_rover::NavigationStatus::ConstPtr& m) {

@@ -22,7 +22,9 @@ td.v{font-weight:bold;text-align:right}
 .stale{color:#999}
 #problems li.ERROR{color:#b00;font-weight:bold}#problems li.WARN{color:#960}
 button{font-size:1.1em;padding:0.6em 1em;margin:0.2em}
+input{font-size:1.1em;padding:0.3em;width:14em}
 #stop{background:#c00;color:#fff;font-weight:bold}
+button:disabled{opacity:0.35}
 </style></head>
 <body data-refresh-ms=")" + refresh_ms + R"(" data-control=")" + (control ? "1" : "0") + R"(">
 <h1>cotton_rover</h1>

@@ -53,6 +53,13 @@ void addEvent(std::deque<std::string>& events, const std::string& text, size_t m
   while (events.size() > max_events) events.pop_front();
 }
 
+bool listedEvent(int type) { return type >= 2; }
+
+std::string eventLine(const std::string& type_name, const std::string& text) {
+  if (text.compare(0, type_name.size(), type_name) == 0) return text;
+  return type_name + ": " + text;
+}
+
 std::vector<Problem> currentProblems(const RoverStatus& s, double now, double stale_after) {
   std::vector<Problem> out;
   if (s.harvest.estop) out.push_back({"harvest", "ERROR", "e-stop engaged"});

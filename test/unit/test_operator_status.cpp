@@ -151,3 +151,11 @@ TEST(OperatorMarkers, NozzleAndStateText) {
   EXPECT_EQ(ov::stateText(s).substr(ov::stateText(s).find('\n') + 1, 6), "E-STOP");
   EXPECT_NE(ov::stateText(s).find("\nFAULT: link lost"), std::string::npos);
 }
+
+TEST(OperatorStatus, EventsListed) {
+  EXPECT_FALSE(ov::listedEvent(0));  // TRANSITION
+  EXPECT_FALSE(ov::listedEvent(1));  // BOLL_DETECTED
+  for (int t = 2; t <= 8; ++t) EXPECT_TRUE(ov::listedEvent(t)) << t;  // picks ... WARNING
+  EXPECT_EQ(ov::eventLine("pick started", "pick started: boll 23"), "pick started: boll 23");
+  EXPECT_EQ(ov::eventLine("pick confirmed", "boll 23 picked"), "pick confirmed: boll 23 picked");
+}

@@ -68,6 +68,14 @@ void updateDiagnostic(std::vector<Problem>& list, const std::string& source, int
 /// Append one event text, keeping the newest `max_events`.
 void addEvent(std::deque<std::string>& events, const std::string& text, size_t max_events);
 
+/// Whether the page lists a harvest/events entry of this type (HarvestEvent.msg numbering): not
+/// state transitions (0) nor boll detections (1), too many to read on a phone; picks, skips,
+/// faults, commands and warnings are.
+bool listedEvent(int type);
+
+/// "type name: text", without repeating the name when the text starts with it.
+std::string eventLine(const std::string& type_name, const std::string& text);
+
 /// Every problem to show now: the harvest fault and e-stop, a navigation FAULT, a failed
 /// pre-flight, the WARN/ERROR diagnostics, and each input silent for longer than `stale_after`.
 std::vector<Problem> currentProblems(const RoverStatus& s, double now, double stale_after);
