@@ -15,9 +15,11 @@ page (over the DevTools protocol on a pipe, no extra Python package) and:
   - with the token typed in: 200 and /harvest/stop called once.
 Over plain HTTP: no token / a wrong token 401 (service not called), the right one 200, a 6th wrong
 token 429 (then even the right one, no call); GET on a command 405.  A second node with
-token_file none: read-only (403, buttons disabled).  The token never appears in the node's output
+token_file none: read-only (403, buttons disabled).  A bind_address that is no IPv4 address and a
+token shorter than min_token_length stop the node at start (exit 1, the key named, the token not
+printed).  The token never appears in the node's output
 or its ROS log.  Then launch/operator.launch rviz:=false: operator/markers carries the driven track
-(points 0.1 m apart in map), the two bolls with a stereo position, the nozzle and the state text.  Waits on conditions, never on fixed sleeps.  Exit 0 = pass (~10 s).
+(points 0.1 m apart in map), the two bolls with a stereo position, the nozzle and the state text.  Waits on conditions, never on fixed sleeps.  Exit 0 = pass (15 to 30 s).
 """
 
 import json
@@ -322,6 +324,21 @@ def run(tmp):
         check(browser.eval("document.getElementById('readonly').hidden") is False, "read-only note hidden")
         check(browser.eval("document.getElementById('stop').disabled") is True, "STOP enabled on a read-only page")
         check(rover.count("stop") == 1, "a read-only page called the harvest")
+
+        # ---------------------------------------------------------------- refused at start
+        short_file = os.path.join(tmp, "short_token")
+        with open(os.open(short_file, os.O_WRONLY | os.O_CREAT, 0o600), "w") as f:
+            f.write("shortsecret\n")
+        for name, override, expect in (
+                ("status_page_wlan", {"bind_address": "wlan0"}, "bind_address = 'wlan0' is not an IPv4 address"),
+                ("status_page_short", {"token_file": short_file, "port": free_port()},
+                 "fewer than min_token_length 16")):
+            bad = dict(params, **override)
+            rospy.set_param("/" + name, bad)
+            p = subprocess.run([exe, "__name:=" + name], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                               universal_newlines=True, timeout=30)
+            check(p.returncode == 1 and expect in p.stdout, "%s: exit %d, %r" % (name, p.returncode, p.stdout))
+            check("shortsecret" not in p.stdout, "the short token printed: %r" % p.stdout)
 
         # ---------------------------------------------------------------- operator.launch (no rviz)
         from visualization_msgs.msg import MarkerArray
