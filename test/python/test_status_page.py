@@ -17,9 +17,10 @@ Over plain HTTP: no token / a wrong token 401 (service not called), the right on
 token 429 (then even the right one, no call); GET on a command 405.  A second node with
 token_file none: read-only (403, buttons disabled).  A bind_address that is no IPv4 address and a
 token shorter than min_token_length stop the node at start (exit 1, the key named, the token not
-printed).  The token never appears in the node's output
-or its ROS log.  Then launch/operator.launch rviz:=false: operator/markers carries the driven track
-(points 0.1 m apart in map), the two bolls with a stereo position, the nozzle and the state text.  Waits on conditions, never on fixed sleeps.  Exit 0 = pass (15 to 30 s).
+printed).  The token never appears in the node's output or its ROS log.  Then
+launch/operator.launch rviz:=false: operator/markers carries the driven track (points 0.1 m apart
+in map), the two bolls with a stereo position, the nozzle and the state text.  Waits on
+conditions, never on fixed sleeps.  Exit 0 = pass (15 to 30 s).
 """
 
 import json
