@@ -11,6 +11,8 @@ with 1 MB splits, then:
     `rosbag reindex` on a copy of that file shows how much of it comes back (printed figure).
   clean: SIGINT to record_run once the recorder has received everything: every split closed,
     nothing lost, run.yaml has `ended:`.
+  disk full (root only: a 6 MB tmpfs): once a split is closed another writer fills the disk; the
+    recorder ends at once (record_run exit 1), the closed splits hold everything before, in order.
 Also the pairing rule of scripts/image_throttle, and run.yaml's keys.  Waits on conditions
 (files, message counts), never on fixed sleeps.  Prints one summary line; exit 0 = pass.
 """
@@ -143,13 +145,15 @@ def read_run_yaml(run):
     return info
 
 
-def test_config(runs):
+def test_config(runs, min_free=None):
     """The shipped config/record.yaml with 64 KB chunks (1 MB splits hold ~16 of them, as a
     1024 MB split holds ~1300 of 768 KB), so that reindex has chunks to recover."""
     import yaml
     with open(os.path.join(REPO, "config", "record.yaml")) as f:
         cfg = yaml.safe_load(f)
     cfg["chunksize_kb"] = 64
+    if min_free:
+        cfg["min_free_space"] = min_free
     path = os.path.join(runs, "record_test.yaml")
     with open(path, "w") as f:
         yaml.safe_dump(cfg, f)
@@ -172,16 +176,19 @@ def stop_all():
                 proc.wait()
 
 
-def start_recorder(runs, name):
+def start_recorder(runs, name, min_free=None, runs_dir=None):
+    """record_run with its log and config in runs, its run directories in runs_dir (default
+    runs/name)."""
+    runs_dir = runs_dir or os.path.join(runs, name)
     log = open(os.path.join(runs, name + ".log"), "w")
     proc = subprocess.Popen(
-        [RECORD_RUN, "--runs-dir", os.path.join(runs, name), "--images", "none", "--split-size", "1",
-         "--config", test_config(runs),
+        [RECORD_RUN, "--runs-dir", runs_dir, "--images", "none", "--split-size", "1",
+         "--config", test_config(runs, min_free),
          "--topics", TOPIC, "--launch", "test", "--notes", "test: it's \"quoted\"",
          "--configs", os.path.join(REPO, "config", "navigation.yaml"), "__name:=record_" + name],
         stdout=log, stderr=subprocess.STDOUT)
     STARTED.append(proc)
-    latest = os.path.join(runs, name, "latest")
+    latest = os.path.join(runs_dir, "latest")
     wait_for(lambda: os.path.isfile(os.path.join(latest, "run.yaml")), 20, "run.yaml of " + name)
     run = os.path.realpath(latest)
     recorder = wait_for(lambda: children(proc.pid), 20, "the rosbag recorder process")[0]
@@ -285,6 +292,63 @@ def clean_case(runs, pub):
     return len(closed)
 
 
+def disk_full_case(tmp, pub):
+    """The disk fills under the recorder (a 6 MB tmpfs, another writer takes the rest once the
+    first split is closed): the closed splits open with everything up to the fault, in order;
+    record_run ends with exit 1 (the recorder died or stopped writing) and nothing hangs.
+    Needs root (mount); skipped otherwise."""
+    name = "full"
+    mnt = os.path.join(tmp, "full_disk")
+    os.makedirs(mnt)
+    if os.geteuid() != 0 or subprocess.run(["mount", "-t", "tmpfs", "-o", "size=6m", "tmpfs", mnt],
+                                           stderr=subprocess.DEVNULL).returncode != 0:
+        print("disk full: SKIPPED (no tmpfs mount: needs root)")
+        return None
+    try:
+        proc, run, recorder = start_recorder(tmp, name, min_free="64k", runs_dir=mnt)
+        wait_for(lambda: connected(pub, "/record_" + name), 20, "the recorder's subscription")
+        pub.start()
+        wait_for(lambda: os.path.isfile(os.path.join(run, "run_1.bag")), 40, "the first closed split")
+        # another writer fills the disk (an RLIMIT-free dd: ENOSPC ends it)
+        subprocess.run(["dd", "if=/dev/zero", "of=" + os.path.join(mnt, "filler"), "bs=64k"],
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        t_full = time.monotonic()
+        sent_at_full = pub.sent
+        ended = None
+        try:
+            proc.wait(timeout=30)
+            ended = time.monotonic() - t_full
+        except subprocess.TimeoutExpired:
+            pass
+        sent = pub.stop()
+        if ended is None:  # still running 30 s after the disk filled: stop it (it must obey)
+            proc.send_signal(signal.SIGINT)
+            proc.wait(timeout=30)
+        rc = proc.returncode
+        check(ended is not None and rc == 1, "record_run %s after the disk filled (expected: exit 1 at once)"
+              % ("exit %s" % rc if ended is not None else "still running 30 s"))
+        closed = sorted(glob.glob(os.path.join(run, "run_*.bag")),
+                        key=lambda p: int(re.search(r"run_(\d+)\.bag$", p).group(1)))
+        check(closed, "no closed split survived the full disk")
+        got = []
+        for bag in closed:
+            try:
+                got += seqs(bag)
+            except Exception as e:
+                raise Failure("closed split %s does not open after the disk filled: %s" % (os.path.basename(bag), e))
+        check(got == list(range(len(got))), "the closed splits are not a contiguous prefix 0..M-1")
+        active = glob.glob(os.path.join(run, "*.active"))
+        print("disk full: recorder %s %s after the disk filled (record_run exit %s); %d closed split(s) "
+              "hold messages 0..%d in order (%d sent before the disk filled, %d in all); open split: %s"
+              % ("ended" if ended is not None else "still running, stopped by SIGINT",
+                 "%.1f s" % ended if ended is not None else "30 s", rc, len(closed), len(got) - 1,
+                 sent_at_full, sent, os.path.basename(active[0]) if active else "none"))
+        return len(closed), len(got), sent_at_full
+    finally:
+        stop_all()
+        subprocess.run(["umount", "-l", mnt])
+
+
 def throttle_case():
     """scripts/image_throttle's rule: one pair per period, the same stamps on both sides."""
     sys.dont_write_bytecode = True  # no scripts/__pycache__
@@ -330,9 +394,12 @@ def main():
         pub = Publisher()
         splits, lost, recovered = crash_case(tmp, pub)
         clean_splits = clean_case(tmp, pub)
+        full = disk_full_case(tmp, pub)
         print("test_record: PASS (crash: %d closed splits intact, only the open split lost (%d msgs, "
-              "%d recovered by reindex); clean stop: %d splits, nothing lost; %.0f s)"
-              % (splits, lost, recovered, clean_splits, time.monotonic() - started))
+              "%d recovered by reindex); clean stop: %d splits, nothing lost; disk full: %s; %.0f s)"
+              % (splits, lost, recovered, clean_splits,
+                 "skipped (not root)" if full is None else "%d closed splits intact" % full[0],
+                 time.monotonic() - started))
         return 0
     except Failure as e:
         print("test_record: FAILED: %s (logs in %s)" % (e, tmp))
