@@ -132,6 +132,7 @@ class FaultState : public HState {
  public:
   FaultState() : HState("FAULT", {"reset", "start"}) {}
   void onEnter(HarvestContext& c, double) override {
+    clearing_nav_ = false;
     c.stopArm();
     c.setTools(false, false);
     c.target.reset();
@@ -142,20 +143,43 @@ class FaultState : public HState {
       c.sendNav(Nav::kPause);
     }
   }
-  Opt tick(HarvestContext& c, double) override {
+  Opt tick(HarvestContext& c, double now) override {
+    if (clearing_nav_) {  // a start / reset waits for navigation to leave FAULT after the STOP
+      if (c.navState() != NavState::kFault) {
+        clearing_nav_ = false;
+        return leave();
+      }
+      if (now - clear_sent_ <= c.params.nav_ack_timeout) return std::nullopt;
+      clearing_nav_ = false;
+      c.event(HarvestEvent::kCommand, 0, std::string(start_ ? "start" : "reset") +
+                                             " refused: navigation still in FAULT after STOP");
+    }
     if (!c.reset_requested && !c.start_requested) return std::nullopt;
-    const bool start = c.start_requested;
+    start_ = c.start_requested;
     c.reset_requested = c.start_requested = false;
     const std::string why = harvestFaultReason(
         c, true, kFaultNotHomed | kFaultLimit | kFaultHomingFailed | kFaultBadCommand, true);
     if (!why.empty()) {
-      c.event(HarvestEvent::kCommand, 0, std::string(start ? "start" : "reset") + " refused: " + why);
+      c.event(HarvestEvent::kCommand, 0, std::string(start_ ? "start" : "reset") + " refused: " + why);
       return std::nullopt;
     }
-    if (c.navState() == NavState::kFault) c.sendNav(Nav::kStop);  // clears navigation's fault
-    return start ? Outcome("start", "start command, faults cleared")
-                 : Outcome("reset", "reset command, faults cleared");
+    if (c.navState() != NavState::kFault) return leave();
+    // STOP clears navigation's fault; HARVEST would abort on the FAULT status still on its way.
+    c.sendNav(Nav::kStop);
+    clearing_nav_ = true;
+    clear_sent_ = now;
+    return std::nullopt;
   }
+
+ private:
+  Opt leave() const {
+    return start_ ? Outcome("start", "start command, faults cleared")
+                  : Outcome("reset", "reset command, faults cleared");
+  }
+
+  bool clearing_nav_ = false;
+  bool start_ = false;
+  double clear_sent_ = 0.0;
 };
 
 }  // namespace

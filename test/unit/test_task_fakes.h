@@ -81,6 +81,7 @@ class FakeWorld {
   NavState nav = NavState::kIdle;
   double nav_max = 0.0, creep_goal = 0.0, settle = 0.0;
   bool nav_frozen = false;     ///< ignores navigation commands
+  double nav_latency = 0.0;    ///< navigation commands take effect this much later [s]
   bool nav_status_on = true;
   bool camera_on = true;
   bool detection_ok = true, localization_ok = true;
@@ -113,10 +114,12 @@ class FakeWorld {
         tv = v + vv * std::fabs(vv) / (2.0 * p_.axis_accel);
       }
     }
-    if (out.nav && !nav_frozen) navCommand(*out.nav);
+    if (out.nav && !nav_frozen) nav_queue_.emplace_back(t + nav_latency, *out.nav);
+    applyNavCommands();
   }
 
   void advance() {
+    applyNavCommands();
     const double dt = p_.dt / p_.substeps;
     for (int i = 0; i < p_.substeps; ++i) stepPhysics(dt);
     t += p_.dt;
@@ -175,6 +178,12 @@ class FakeWorld {
   const FakeWorldParams& params() const { return p_; }
 
  private:
+  void applyNavCommands() {
+    while (!nav_queue_.empty() && nav_queue_.front().first <= t + 1e-9) {
+      navCommand(nav_queue_.front().second);
+      nav_queue_.pop_front();
+    }
+  }
   void navCommand(const NavigationRequest& r) {
     nav_log.push_back(r);
     switch (r.command) {
@@ -293,6 +302,7 @@ class FakeWorld {
   FakeWorldParams p_;
   double next_capture_ = 0.0;
   std::deque<std::pair<double, std::vector<BollTarget>>> flight_;
+  std::deque<std::pair<double, NavigationRequest>> nav_queue_;
   std::vector<BollTarget> delivered_;
   double delivered_stamp_ = -1e9;
   double manip_stamp_ = 0.0, nav_stamp_ = 0.0, nav_progress_ = 0.0;

@@ -239,12 +239,44 @@ TEST(TaskHarvestSafety, NavigationFaultIsClearedByTheResetsStop) {
   EXPECT_EQ(l.last.status.fault, "navigation fault");
   expectSafeArm(l);
   l.machine.reset();
-  l.step();
-  EXPECT_EQ(l.last.status.state, "IDLE");
+  l.step();  // STOP sent; IDLE once navigation reports it has left FAULT (the next tick)
   EXPECT_TRUE(lastNavIs(l.world, NavigationRequest::kStop));
+  EXPECT_TRUE(l.runUntilState("IDLE", 0.5)) << l.last.status.state;
   EXPECT_EQ(l.world.nav, NavState::kIdle);
   l.machine.start();
   ASSERT_TRUE(l.runUntil([&] { return l.world.nav == NavState::kFollowing; }, 10.0)) << "follows again";
+}
+
+// A start from FAULT while navigation is in FAULT (e.g. after the drive link was lost): the
+// machine sends STOP and stays in FAULT until navigation has left FAULT, so that HARVEST does not
+// see the old FAULT status (navigation answers a tick or more later) and abort again.
+TEST(TaskHarvestSafety, StartWaitsForNavigationToClearItsFault) {
+  FakeWorldParams wp;
+  wp.path_length = 50.0;
+  Loop l(HarvestParams(), wp);
+  l.world.nav_latency = 0.1;  // navigation answers 0.1 s (5 ticks) later
+  l.startHarvest();
+  ASSERT_TRUE(l.runUntil([&] { return l.world.nav == NavState::kFollowing; }, 10.0));
+  l.world.nav = NavState::kFault;
+  ASSERT_TRUE(l.runUntilState("FAULT", 2.0));
+  l.machine.start();
+  l.step();
+  EXPECT_EQ(l.last.status.state, "FAULT") << "left FAULT before navigation cleared its fault";
+  ASSERT_TRUE(l.runUntil([&] { return l.world.nav == NavState::kIdle; }, 1.0)) << "no STOP";
+  EXPECT_EQ(l.last.status.state, "FAULT");
+  ASSERT_TRUE(l.runUntil([&] { return l.world.nav == NavState::kFollowing; }, 10.0)) << l.last.status.state;
+  EXPECT_EQ(l.count(HarvestEvent::kFault), 1) << "faulted again: " << l.last.status.fault;
+  // Navigation that never leaves FAULT: the start is refused after nav_ack_timeout, still in FAULT.
+  l.world.nav = NavState::kFault;
+  ASSERT_TRUE(l.runUntilState("FAULT", 2.0));
+  l.world.nav_frozen = true;
+  l.machine.start();
+  l.runUntil([] { return false; }, 2.0);
+  EXPECT_EQ(l.last.status.state, "FAULT");
+  bool refused = false;
+  for (const auto& e : l.events) refused |= e.text.find("start refused: navigation still in FAULT") == 0;
+  EXPECT_TRUE(refused);
+  expectSafeArm(l);
 }
 
 TEST(TaskHarvestSafety, StartIsRefusedWhileAFaultIsPresent) {
