@@ -19,12 +19,13 @@
 namespace cotton_rover {
 namespace nodes {
 
-/// The watchdog bit is set until the first command arrives: not a fault for the task.
+/// Every fault bit goes to the task, the watchdog's too: set until the first command arrives
+/// (the task ignores it when starting), while harvesting it means the controller stopped.
 inline task::ManipulatorInput fromMsg(const ManipulatorStatus& m) {
   task::ManipulatorInput in;
   in.valid = true;
   in.link_ok = m.link.state == LinkStatus::STATE_UP;
-  in.faults = m.faults & ~static_cast<uint16_t>(ManipulatorStatus::FAULT_WATCHDOG);
+  in.faults = m.faults;
   in.homed = m.homed;
   in.busy = m.busy;
   in.horizontal = m.horizontal_position;

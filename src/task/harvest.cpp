@@ -328,7 +328,7 @@ HarvestOutputs HarvestMachine::update(const HarvestInputs& inputs) {
   if (topIs(*root_, "HOMING")) {
     uint16_t ignored = kFaultNotHomed;
     if (c.now - c.home_cmd_time < c.params.input_timeout)
-      ignored |= kFaultLimit | kFaultHomingFailed | kFaultBadCommand;
+      ignored |= kFaultLimit | kFaultHomingFailed | kFaultBadCommand | kFaultWatchdog;
     why = harvestFaultReason(c, false, ignored, false);
   } else if (topIs(*root_, "HARVEST")) {
     why = harvestFaultReason(c, true, 0, false);

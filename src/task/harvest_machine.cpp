@@ -44,7 +44,7 @@ Opt acceptStart(HarvestContext& c) {
   if (!c.in.manip.valid && !c.estop) return std::nullopt;
   c.start_waiting = false;
   const std::string why = harvestFaultReason(
-      c, false, kFaultNotHomed | kFaultLimit | kFaultHomingFailed | kFaultBadCommand, true);
+      c, false, kFaultNotHomed | kFaultLimit | kFaultHomingFailed | kFaultBadCommand | kFaultWatchdog, true);
   if (!why.empty()) {
     c.event(HarvestEvent::kCommand, 0, "start refused: " + why);
     return std::nullopt;
@@ -158,7 +158,7 @@ class FaultState : public HState {
     start_ = c.start_requested;
     c.reset_requested = c.start_requested = false;
     const std::string why = harvestFaultReason(
-        c, true, kFaultNotHomed | kFaultLimit | kFaultHomingFailed | kFaultBadCommand, true);
+        c, true, kFaultNotHomed | kFaultLimit | kFaultHomingFailed | kFaultBadCommand | kFaultWatchdog, true);
     if (!why.empty()) {
       c.event(HarvestEvent::kCommand, 0, std::string(start_ ? "start" : "reset") + " refused: " + why);
       return std::nullopt;

@@ -212,8 +212,8 @@ TEST_P(TaskHarvestInputFault, FaultMakesOutputsSafeAndNeedsAnExplicitReset) {
 INSTANTIATE_TEST_SUITE_P(
     EachInput, TaskHarvestInputFault,
     ::testing::Values(
-        FaultCase{"manipulator_fault", [](FakeWorld& w) { w.faults = 2; }, [](FakeWorld& w) { w.faults = 0; },
-                  "manipulator fault WATCHDOG"},
+        FaultCase{"manipulator_fault", [](FakeWorld& w) { w.faults = 32; }, [](FakeWorld& w) { w.faults = 0; },
+                  "manipulator fault LINK"},
         FaultCase{"link_down", [](FakeWorld& w) { w.link_ok = false; }, [](FakeWorld& w) { w.link_ok = true; },
                   "manipulator link down"},
         FaultCase{"manipulator_stale", [](FakeWorld& w) { w.manip_status_on = false; },
@@ -276,6 +276,25 @@ TEST(TaskHarvestSafety, StartWaitsForNavigationToClearItsFault) {
   bool refused = false;
   for (const auto& e : l.events) refused |= e.text.find("start refused: navigation still in FAULT") == 0;
   EXPECT_TRUE(refused);
+  expectSafeArm(l);
+}
+
+// The controller reports WATCHDOG until its first command: a start is not refused for it (the
+// start's HOME feeds the watchdog); while harvesting it is a fault: the controller stopped the
+// arm and the suction (e.g. its bridge restarted faster than input_timeout).
+TEST(TaskHarvestSafety, StartIgnoresTheWatchdogOfAControllerNotYetCommanded) {
+  Loop l;
+  l.world.faults = cotton_rover::task::kFaultWatchdog;
+  l.step();
+  l.machine.start();
+  l.step();
+  l.step();
+  EXPECT_EQ(l.last.status.state, "HOMING");
+  l.world.faults = 0;  // the first command cleared it
+  ASSERT_TRUE(l.runUntilState("HARVEST", 20.0)) << l.last.status.state << " " << l.last.status.fault;
+  l.world.faults = cotton_rover::task::kFaultWatchdog;
+  ASSERT_TRUE(l.runUntilState("FAULT", 1.0));
+  EXPECT_EQ(l.last.status.fault, "manipulator fault WATCHDOG");
   expectSafeArm(l);
 }
 
