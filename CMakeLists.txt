@@ -41,6 +41,7 @@ add_message_files(FILES
   BollTruthArray.msg
   DriveCommand.msg
   DriveStatus.msg
+  FakeHardwareOutputs.msg
   HarvestEvent.msg
   HarvestState.msg
   LinkStatus.msg
@@ -587,6 +588,13 @@ if(CATKIN_ENABLE_TESTING)
     test/rostest/test_harvest_sim.cpp)
   target_link_libraries(test_harvest_sim ${catkin_LIBRARIES})
   add_dependencies(test_harvest_sim ${PROJECT_NAME}_generate_messages_cpp boll_detector
+    drive_bridge fake_hardware harvest localization manipulator_bridge navigation wheel_odometry)
+
+  # The fault matrix (docs/safety.md): sensor faults, pulled cables and killed nodes mid-harvest.
+  add_rostest_gtest(test_faults_sim test/rostest/faults_sim.test
+    test/rostest/test_faults_sim.cpp)
+  target_link_libraries(test_faults_sim ${catkin_LIBRARIES})
+  add_dependencies(test_faults_sim ${PROJECT_NAME}_generate_messages_cpp boll_detector
     drive_bridge fake_hardware harvest localization manipulator_bridge navigation wheel_odometry)
 endif()
 

@@ -1,6 +1,7 @@
 <!-- drive/status (encoder ticks, articulation) -> /wheel_odom, on the rover and in simulation. -->
 <launch>
-  <node pkg="cotton_rover" type="wheel_odometry" name="wheel_odometry">
+  <arg name="respawn" default="false" doc="respawn the node when it dies"/>
+  <node pkg="cotton_rover" type="wheel_odometry" name="wheel_odometry" respawn="$(arg respawn)">
     <rosparam command="load" file="$(find cotton_rover)/config/wheel_odometry.yaml"/>
   </node>
 </launch>

@@ -6,6 +6,10 @@
 //
 // ~cable (std_msgs/Bool): false cuts both serial cables (bytes dropped both ways, the ptys stay
 // open), true reconnects them; for link-loss tests.
+// ~gps_lost, ~camera_frozen, ~imu_nan (std_msgs/Bool): sensor faults for the fault rostest
+// (SensorFaults: no GPS fixes; the last stereo pair repeated with its stamp; NaN IMU samples).
+// Publishes fake_hardware/outputs (FakeHardwareOutputs): the emulated controllers' pins each tick,
+// so a test sees what the actuators do whatever the bridges believe.
 #include <ros/ros.h>
 #include <std_msgs/Bool.h>
 #include <sys/stat.h>
@@ -15,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "cotton_rover/FakeHardwareOutputs.h"
 #include "cotton_rover/hardware/fake_hardware_params.h"
 #include "cotton_rover/hardware/serial_port.h"
 #include "cotton_rover/hardware/sim_coupling.h"
@@ -34,6 +39,23 @@ bool makeParentDirs(const std::string& path) {
     if (::mkdir(dir.c_str(), 0755) != 0 && errno != EEXIST) return false;
   }
   return true;
+}
+
+/// The emulated controllers' pins at @p stamp.
+cotton_rover::FakeHardwareOutputs toOutputsMsg(ch::EmulatedHardware& hw, const ros::Time& stamp) {
+  cotton_rover::FakeHardwareOutputs m;
+  m.header.stamp = stamp;
+  const auto& d = hw.drive().outputs();
+  const auto safe = hw.drive().core().safeOutputs();
+  m.throttle_us = d.throttle_us;
+  m.swash_us = d.swash_us;
+  m.articulation_relay = d.relay;
+  m.drive_safe = d.throttle_us == safe.throttle_us && d.swash_us == safe.swash_us && d.relay == safe.relay;
+  m.vacuum = hw.manipulator().vacuum();
+  m.brush = hw.manipulator().brush();
+  m.horizontal_pulses = hw.manipulator().horizontalPulses();
+  m.vertical_pulses = hw.manipulator().verticalPulses();
+  return m;
 }
 
 bool openPty(ch::PtyPair& pty, const std::string& link, const char* what) {
@@ -74,6 +96,20 @@ int main(int argc, char** argv) {
       });
 
   cn::SimPublisher outputs(nh, cn::simPublisherOptions(params), *world);
+  ros::Publisher pins_pub = nh.advertise<cotton_rover::FakeHardwareOutputs>("fake_hardware/outputs", 50);
+  std::vector<ros::Subscriber> fault_subs;
+  const auto faultTopic = [&](const std::string& name, bool cn::SensorFaults::*flag) {
+    fault_subs.push_back(pnh.subscribe<std_msgs::Bool>(
+        name, 5, [&outputs, name, flag](const std_msgs::Bool::ConstPtr& m) {
+          cn::SensorFaults f = outputs.faults();
+          if (f.*flag != m->data) ROS_WARN("fake_hardware: fault %s %s", name.c_str(), m->data ? "ON" : "off");
+          f.*flag = m->data;
+          outputs.setFaults(f);
+        }));
+  };
+  faultTopic("gps_lost", &cn::SensorFaults::gps_lost);
+  faultTopic("camera_frozen", &cn::SensorFaults::camera_frozen);
+  faultTopic("imu_nan", &cn::SensorFaults::imu_nan);
   const int64_t tick_ns = static_cast<int64_t>(params.publish_period * 1e9);
   const cn::SimPacer pacer(params.realtime_factor);
   ROS_INFO("fake_hardware: %s, %zu bolls, %.2fx real time", params.scenario.c_str(),
@@ -102,6 +138,7 @@ int main(int argc, char** argv) {
     }
 
     outputs.publish(*world);
+    pins_pub.publish(toOutputsMsg(hw, outputs.rosTime(world->timeNs())));
     world->drainDriveStatus();  // the World's own controller models are bypassed
     world->drainManipulatorStatus();
     pacer.wait(world->timeNs());

@@ -7,6 +7,7 @@
 #include <rosgraph_msgs/Clock.h>
 
 #include <chrono>
+#include <limits>
 #include <memory>
 #include <string>
 #include <thread>
@@ -36,6 +37,14 @@ inline std::unique_ptr<sim::World> loadWorld(const std::string& path) {
     return nullptr;
   }
 }
+
+/// Sensor faults injected into SimPublisher's outputs (fake_hardware's fault topics, for the
+/// fault rostest): the simulation itself runs on unchanged.
+struct SensorFaults {
+  bool gps_lost = false;       ///< no /gps/fix at all (the receiver's link gone)
+  bool camera_frozen = false;  ///< the driver repeats its last stereo pair, old stamp and all
+  bool imu_nan = false;        ///< both IMUs publish NaN orientation, rates and accelerations
+};
 
 /// What and where SimPublisher publishes.
 struct SimPublisherOptions {
@@ -83,6 +92,10 @@ class SimPublisher {
     }
   }
 
+  /// The sensor faults applied from the next publish() on.
+  void setFaults(const SensorFaults& f) { faults_ = f; }
+  const SensorFaults& faults() const { return faults_; }
+
   /// ROS time of simulator time @p stamp_ns.
   ros::Time rosTime(int64_t stamp_ns) const { return toRosTime(stamp_ns, o_.clock_offset); }
 
@@ -94,16 +107,22 @@ class SimPublisher {
     clock.clock = rosTime(world.timeNs());
     clock_pub_.publish(clock);
 
-    for (const auto& s : world.drainImu())
-      (s.frame_id == imu2_frame_ ? imu2_pub_ : imu1_pub_).publish(toMsg(s, offset));
-    for (const auto& s : world.drainGps()) gps_pub_.publish(toMsg(s, offset));
+    for (const auto& s : world.drainImu()) {
+      sensor_msgs::Imu m = toMsg(s, offset);
+      if (faults_.imu_nan) setImuNan(m);
+      (s.frame_id == imu2_frame_ ? imu2_pub_ : imu1_pub_).publish(m);
+    }
+    for (const auto& s : world.drainGps())
+      if (!faults_.gps_lost) gps_pub_.publish(toMsg(s, offset));
     for (const auto& f : world.drainCameraFrames()) {
       if (!o_.publish_camera) continue;
-      const ros::Time stamp = rosTime(f.stamp_ns);
-      left_pub_.publish(toMsg(f.left, f.left_info.frame_id, stamp));
-      right_pub_.publish(toMsg(f.right, f.right_info.frame_id, stamp));
-      left_info_pub_.publish(toMsg(f.left_info, stamp));
-      right_info_pub_.publish(toMsg(f.right_info, stamp));
+      if (!faults_.camera_frozen || !last_frame_) last_frame_ = std::make_shared<sim::StereoFrame>(f);
+      const sim::StereoFrame& p = *last_frame_;  // frozen: the last good pair, its stamp too
+      const ros::Time stamp = rosTime(p.stamp_ns);
+      left_pub_.publish(toMsg(p.left, p.left_info.frame_id, stamp));
+      right_pub_.publish(toMsg(p.right, p.right_info.frame_id, stamp));
+      left_info_pub_.publish(toMsg(p.left_info, stamp));
+      right_info_pub_.publish(toMsg(p.right_info, stamp));
     }
     world.drainPickEvents();
 
@@ -120,7 +139,16 @@ class SimPublisher {
   }
 
  private:
+  static void setImuNan(sensor_msgs::Imu& m) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    m.orientation.x = m.orientation.y = m.orientation.z = m.orientation.w = nan;
+    m.angular_velocity.x = m.angular_velocity.y = m.angular_velocity.z = nan;
+    m.linear_acceleration.x = m.linear_acceleration.y = m.linear_acceleration.z = nan;
+  }
+
   SimPublisherOptions o_;
+  SensorFaults faults_;
+  std::shared_ptr<const sim::StereoFrame> last_frame_;
   double wheel_radius_;
   std::string imu2_frame_;
   ros::Publisher clock_pub_, imu1_pub_, imu2_pub_, gps_pub_, truth_pub_, bolls_pub_, joints_pub_;
