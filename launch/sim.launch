@@ -15,7 +15,7 @@
   <arg name="hardware" default="serial" doc="serial: fake_hardware + bridges over ptys; topic: field_sim's topic adapter"/>
   <arg name="drive_port" default="$(optenv ROS_HOME /tmp)/fake_drive" doc="symlink to the fake drive controller's pty (hardware:=serial)"/>
   <arg name="manipulator_port" default="$(optenv ROS_HOME /tmp)/fake_manipulator" doc="symlink to the fake manipulator controller's pty (hardware:=serial)"/>
-  <arg name="respawn" default="false" doc="respawn the bridges and wheel_odometry when they die instead of ending the launch (the fault rostest); fake_hardware and localization stay required"/>
+  <arg name="respawn" default="false" doc="respawn the bridges and wheel_odometry 1 s after they die (as rover.launch the bridges: longer than the harvest's input_timeout, so a restart shows as a stale input) instead of ending the launch (the fault rostest); fake_hardware and localization stay required"/>
   <arg name="record" default="false" doc="record the run (rosbag splits and run.yaml, docs/record.md)"/>
   <arg name="record_images" default="throttled" doc="images in the record: throttled (stereo pairs at 2 Hz) | full | none"/>
   <arg name="notes" default="" doc="notes for the run's run.yaml"/>
@@ -58,12 +58,12 @@
       <param name="manipulator_port" value="$(arg manipulator_port)"/>
     </node>
     <node pkg="cotton_rover" type="drive_bridge" name="drive_bridge"
-          required="$(eval not respawn)" respawn="$(arg respawn)">
+          required="$(eval not respawn)" respawn="$(arg respawn)" respawn_delay="1">
       <rosparam command="load" file="$(find cotton_rover)/config/drive_bridge.yaml"/>
       <param name="port" value="$(arg drive_port)"/>
     </node>
     <node pkg="cotton_rover" type="manipulator_bridge" name="manipulator_bridge"
-          required="$(eval not respawn)" respawn="$(arg respawn)">
+          required="$(eval not respawn)" respawn="$(arg respawn)" respawn_delay="1">
       <rosparam command="load" file="$(find cotton_rover)/config/manipulator_bridge.yaml"/>
       <param name="port" value="$(arg manipulator_port)"/>
     </node>

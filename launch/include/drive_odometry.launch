@@ -1,7 +1,7 @@
 <!-- drive/status (encoder ticks, articulation) -> /wheel_odom, on the rover and in simulation. -->
 <launch>
   <arg name="respawn" default="false" doc="respawn the node when it dies"/>
-  <node pkg="cotton_rover" type="wheel_odometry" name="wheel_odometry" respawn="$(arg respawn)">
+  <node pkg="cotton_rover" type="wheel_odometry" name="wheel_odometry" respawn="$(arg respawn)" respawn_delay="1">
     <rosparam command="load" file="$(find cotton_rover)/config/wheel_odometry.yaml"/>
   </node>
 </launch>
