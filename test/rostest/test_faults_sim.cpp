@@ -8,7 +8,8 @@
 //     be within 0.3 s of the stack noticing the fault (a bridge link not UP, a harvest FAULT);
 //     once cleared, ~start (the operator's resume) brings the harvest back to HARVEST.
 //   - a "continue" fault: the harvest stays running without a fault and the EKF pose stays
-//     finite and flowing.
+//     finite and flowing (once per case, a stop on a late detector frame, which a loaded machine
+//     can cause by itself, is resumed and the case run again; counted and printed).
 // Every case: the nodes are alive afterwards (their topics flow; a killed node was respawned),
 // the machine's pick count never goes down and, at the end, equals the simulator's truth
 // (within one boll): no pick counted twice.  One line per case is printed (docs/safety.md).
