@@ -111,7 +111,7 @@ int main(int argc, char** argv) {
   faultTopic("camera_frozen", &cn::SensorFaults::camera_frozen);
   faultTopic("imu_nan", &cn::SensorFaults::imu_nan);
   const int64_t tick_ns = static_cast<int64_t>(params.publish_period * 1e9);
-  const cn::SimPacer pacer(params.realtime_factor);
+  cn::SimPacer pacer(params.realtime_factor);
   ROS_INFO("fake_hardware: %s, %zu bolls, %.2fx real time", params.scenario.c_str(),
            world->field().bolls().size(), params.realtime_factor);
 

@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
       });
 
   const int64_t tick_ns = static_cast<int64_t>(run.publish_period * 1e9);
-  const cn::SimPacer pacer(run.realtime_factor);
+  cn::SimPacer pacer(run.realtime_factor);
   ROS_INFO("field_sim: %s, %zu bolls, topic adapter, %s", run.scenario.c_str(),
            world->field().bolls().size(), pacer.paced() ? "paced" : "as fast as possible");
 

@@ -161,11 +161,19 @@ class SimPacer {
  public:
   explicit SimPacer(double realtime_factor)
       : factor_(realtime_factor), start_(std::chrono::steady_clock::now()) {}
-  /// Sleep until the wall clock catches up with simulator time @p sim_ns.
-  void wait(int64_t sim_ns) const {
+  /// Sleep until the wall clock catches up with simulator time @p sim_ns.  After a stall (the
+  /// loop more than 50 ms behind, e.g. starved of CPU) the schedule restarts from now: simulator
+  /// time is never run faster to catch up, which would trip sim-time timeouts in the nodes that
+  /// need wall time to keep up (the detector: "boll detection stale", found by the fault rostest).
+  void wait(int64_t sim_ns) {
     if (factor_ <= 0.0) return;
-    std::this_thread::sleep_until(
-        start_ + std::chrono::nanoseconds(static_cast<int64_t>(sim_ns / factor_)));
+    auto target = start_ + std::chrono::nanoseconds(static_cast<int64_t>(sim_ns / factor_));
+    const auto now = std::chrono::steady_clock::now();
+    if (now - target > std::chrono::milliseconds(50)) {
+      start_ += now - target;
+      target = now;
+    }
+    std::this_thread::sleep_until(target);
   }
   bool paced() const { return factor_ > 0.0; }
 
