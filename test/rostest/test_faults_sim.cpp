@@ -386,9 +386,8 @@ TEST_F(FaultMatrix, EveryFaultOnTheWholeStack) {
       killCase("/wheel_odometry", false),
       sensorCase("GPS lost (30 s)", "gps_lost", true, false, 30.0),
   };
-  // The harvest stopped during the GPS gap in each of the last 4 runs (late frames, LOOK timed
-  // out): allowed,
-  // reported (docs/safety.md, known limits) until understood.
+  // The harvest stopped during the GPS gap in 4 runs before SimPacer stopped catching up after
+  // stalls (late frames in sim time): allowed, reported (docs/safety.md) until shown gone.
   cases.back().may_stop = true;
   std::vector<Result> results;
   for (const Case& c : cases) {
