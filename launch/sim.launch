@@ -21,6 +21,7 @@
   <arg name="status_page_bind" default="127.0.0.1" doc="IPv4 address of the status page"/>
   <arg name="status_page_port" default="" doc="its TCP port; empty = config/status_page.yaml's (8080)"/>
   <arg name="status_page_token_file" default="" doc="file with the page's command token; empty = config/status_page.yaml's, none = read-only"/>
+  <arg name="respawn" default="false" doc="respawn the bridges and wheel_odometry 1 s after they die (as rover.launch the bridges: longer than the harvest's input_timeout, so a restart shows as a stale input) instead of ending the launch (the fault rostest); fake_hardware and localization stay required"/>
   <arg name="record" default="false" doc="record the run (rosbag splits and run.yaml, docs/record.md)"/>
   <arg name="record_images" default="throttled" doc="images in the record: throttled (stereo pairs at 2 Hz) | full | none"/>
   <arg name="notes" default="" doc="notes for the run's run.yaml"/>
@@ -68,11 +69,13 @@
       <param name="drive_port" value="$(arg drive_port)"/>
       <param name="manipulator_port" value="$(arg manipulator_port)"/>
     </node>
-    <node pkg="cotton_rover" type="drive_bridge" name="drive_bridge" required="true">
+    <node pkg="cotton_rover" type="drive_bridge" name="drive_bridge"
+          required="$(eval not respawn)" respawn="$(arg respawn)" respawn_delay="1">
       <rosparam command="load" file="$(find cotton_rover)/config/drive_bridge.yaml"/>
       <param name="port" value="$(arg drive_port)"/>
     </node>
-    <node pkg="cotton_rover" type="manipulator_bridge" name="manipulator_bridge" required="true">
+    <node pkg="cotton_rover" type="manipulator_bridge" name="manipulator_bridge"
+          required="$(eval not respawn)" respawn="$(arg respawn)" respawn_delay="1">
       <rosparam command="load" file="$(find cotton_rover)/config/manipulator_bridge.yaml"/>
       <param name="port" value="$(arg manipulator_port)"/>
     </node>
@@ -88,7 +91,9 @@
     <param name="publish_camera" value="$(arg camera)"/>
   </node>
 
-  <include file="$(find cotton_rover)/launch/include/drive_odometry.launch"/>
+  <include file="$(find cotton_rover)/launch/include/drive_odometry.launch">
+    <arg name="respawn" value="$(arg respawn)"/>
+  </include>
 
   <include if="$(arg localization)" file="$(find cotton_rover)/launch/include/localization.launch">
     <arg name="datum" value="$(arg datum)"/>

@@ -212,8 +212,8 @@ TEST_P(TaskHarvestInputFault, FaultMakesOutputsSafeAndNeedsAnExplicitReset) {
 INSTANTIATE_TEST_SUITE_P(
     EachInput, TaskHarvestInputFault,
     ::testing::Values(
-        FaultCase{"manipulator_fault", [](FakeWorld& w) { w.faults = 2; }, [](FakeWorld& w) { w.faults = 0; },
-                  "manipulator fault WATCHDOG"},
+        FaultCase{"manipulator_fault", [](FakeWorld& w) { w.faults = 32; }, [](FakeWorld& w) { w.faults = 0; },
+                  "manipulator fault LINK"},
         FaultCase{"link_down", [](FakeWorld& w) { w.link_ok = false; }, [](FakeWorld& w) { w.link_ok = true; },
                   "manipulator link down"},
         FaultCase{"manipulator_stale", [](FakeWorld& w) { w.manip_status_on = false; },
@@ -239,12 +239,63 @@ TEST(TaskHarvestSafety, NavigationFaultIsClearedByTheResetsStop) {
   EXPECT_EQ(l.last.status.fault, "navigation fault");
   expectSafeArm(l);
   l.machine.reset();
-  l.step();
-  EXPECT_EQ(l.last.status.state, "IDLE");
+  l.step();  // STOP sent; IDLE once navigation reports it has left FAULT (the next tick)
   EXPECT_TRUE(lastNavIs(l.world, NavigationRequest::kStop));
+  EXPECT_TRUE(l.runUntilState("IDLE", 0.5)) << l.last.status.state;
   EXPECT_EQ(l.world.nav, NavState::kIdle);
   l.machine.start();
   ASSERT_TRUE(l.runUntil([&] { return l.world.nav == NavState::kFollowing; }, 10.0)) << "follows again";
+}
+
+// A start from FAULT while navigation is in FAULT (e.g. after the drive link was lost): the
+// machine sends STOP and stays in FAULT until navigation has left FAULT, so that HARVEST does not
+// see the old FAULT status (navigation answers a tick or more later) and abort again.
+TEST(TaskHarvestSafety, StartWaitsForNavigationToClearItsFault) {
+  FakeWorldParams wp;
+  wp.path_length = 50.0;
+  Loop l(HarvestParams(), wp);
+  l.world.nav_latency = 0.1;  // navigation answers 0.1 s (5 ticks) later
+  l.startHarvest();
+  ASSERT_TRUE(l.runUntil([&] { return l.world.nav == NavState::kFollowing; }, 10.0));
+  l.world.nav = NavState::kFault;
+  ASSERT_TRUE(l.runUntilState("FAULT", 2.0));
+  l.machine.start();
+  l.step();
+  EXPECT_EQ(l.last.status.state, "FAULT") << "left FAULT before navigation cleared its fault";
+  ASSERT_TRUE(l.runUntil([&] { return l.world.nav == NavState::kIdle; }, 1.0)) << "no STOP";
+  EXPECT_EQ(l.last.status.state, "FAULT");
+  ASSERT_TRUE(l.runUntil([&] { return l.world.nav == NavState::kFollowing; }, 10.0)) << l.last.status.state;
+  EXPECT_EQ(l.count(HarvestEvent::kFault), 1) << "faulted again: " << l.last.status.fault;
+  // Navigation that never leaves FAULT: the start is refused after nav_ack_timeout, still in FAULT.
+  l.world.nav = NavState::kFault;
+  ASSERT_TRUE(l.runUntilState("FAULT", 2.0));
+  l.world.nav_frozen = true;
+  l.machine.start();
+  l.runUntil([] { return false; }, 2.0);
+  EXPECT_EQ(l.last.status.state, "FAULT");
+  bool refused = false;
+  for (const auto& e : l.events) refused |= e.text.find("start refused: navigation still in FAULT") == 0;
+  EXPECT_TRUE(refused);
+  expectSafeArm(l);
+}
+
+// The controller reports WATCHDOG until its first command: a start is not refused for it (the
+// start's HOME feeds the watchdog); while harvesting it is a fault: the controller stopped the
+// arm and the suction (e.g. its bridge restarted faster than input_timeout).
+TEST(TaskHarvestSafety, StartIgnoresTheWatchdogOfAControllerNotYetCommanded) {
+  Loop l;
+  l.world.faults = cotton_rover::task::kFaultWatchdog;
+  l.step();
+  l.machine.start();
+  l.step();
+  l.step();
+  EXPECT_EQ(l.last.status.state, "HOMING");
+  l.world.faults = 0;  // the first command cleared it
+  ASSERT_TRUE(l.runUntilState("HARVEST", 20.0)) << l.last.status.state << " " << l.last.status.fault;
+  l.world.faults = cotton_rover::task::kFaultWatchdog;
+  ASSERT_TRUE(l.runUntilState("FAULT", 1.0));
+  EXPECT_EQ(l.last.status.fault, "manipulator fault WATCHDOG");
+  expectSafeArm(l);
 }
 
 TEST(TaskHarvestSafety, StartIsRefusedWhileAFaultIsPresent) {
