@@ -57,35 +57,11 @@ class LocalizationNode {
           [this](const sensor_msgs::Imu::ConstPtr& m) { push(1, conv::fromMsg(*m)); },
           ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
     if (params_.odom0.enabled)
-      subs_.push_back(nh.subscribe<nav_msgs::Odometry>(
-          params_.odom0.topic, 100,
-          [this](const nav_msgs::Odometry::ConstPtr& m) {
-            Item it;
-            it.kind = 2;
-            it.odom = conv::fromMsg(*m);
-            enqueue(it.odom.stamp, it);
-          },
-          ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
+      subscribeQueued<nav_msgs::Odometry>(nh, params_.odom0.topic, 100, 2, &Item::odom);
     if (params_.gps0.enabled)
-      subs_.push_back(nh.subscribe<sensor_msgs::NavSatFix>(
-          params_.gps0.topic, 20,
-          [this](const sensor_msgs::NavSatFix::ConstPtr& m) {
-            Item it;
-            it.kind = 3;
-            it.fix = conv::fromMsg(*m);
-            enqueue(it.fix.stamp, it);
-          },
-          ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
+      subscribeQueued<sensor_msgs::NavSatFix>(nh, params_.gps0.topic, 20, 3, &Item::fix);
     if (params_.heading0.enabled)  // the fisheye row heading (off by default)
-      subs_.push_back(nh.subscribe<geometry_msgs::PoseWithCovarianceStamped>(
-          params_.heading0.topic, 20,
-          [this](const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& m) {
-            Item it;
-            it.kind = 4;
-            it.heading = conv::fromMsg(*m);
-            enqueue(it.heading.stamp, it);
-          },
-          ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
+      subscribeQueued<geometry_msgs::PoseWithCovarianceStamped>(nh, params_.heading0.topic, 20, 4, &Item::heading);
 
     local_pub_ = nh.advertise<nav_msgs::Odometry>("/odometry/local", 20);
     global_pub_ = nh.advertise<nav_msgs::Odometry>("/odometry/global", 20);
@@ -119,6 +95,21 @@ class LocalizationNode {
     loc::FixSample fix;
     loc::HeadingSample heading;
   };
+
+  // One queued input: its message converted into the Item's `field`, ordered by its stamp.
+  template <class Msg, class Sample>
+  void subscribeQueued(ros::NodeHandle& nh, const std::string& topic, uint32_t queue, int kind,
+                       Sample Item::*field) {
+    subs_.push_back(nh.subscribe<Msg>(
+        topic, queue,
+        [this, kind, field](const typename Msg::ConstPtr& m) {
+          Item it;
+          it.kind = kind;
+          it.*field = conv::fromMsg(*m);
+          enqueue((it.*field).stamp, it);
+        },
+        ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
+  }
 
   void push(int imu_index, const loc::ImuSample& s) {
     Item it;
