@@ -9,7 +9,7 @@ detector:
   class_names: config/models/boll_tiny.names  # .names file, one class per line; a relative path is relative to the package directory [text] default config/models/boll_tiny.names
   backend: default  # OpenCV DNN backend (cuda needs an OpenCV built with CUDA, e.g. the Jetson's; without it the CPU is used) [default|opencv|cuda] default default
   target: cpu  # OpenCV DNN target device [cpu|cuda|cuda_fp16] default cpu
-  confidence_threshold: 0.2  # keep detections with objectness x class probability at least this; 0.2 is the shipped fast model's operating point, chosen on a validation set (docs/detection_training.md) [1] default 0.5, range [0, 1]
+  confidence_threshold: 0.15  # keep detections with objectness x class probability at least this; 0.15 is the shipped fast model's operating point: the training script's rule (lowest confidence with validation precision >= 0.95) at the shipped NMS 0.3 (docs/detection_training.md) [1] default 0.5, range [0, 1]
   nms_threshold: 0.3  # IoU above which the lower-scoring box of the same class is suppressed; 0.3 since the retrained models box parts of a boll beside the whole one (at 0.45 the boll_detector_sim rostest saw 15 % of the bolls get a second track id) [1] default 0.45, range [0, 1]
   resize_mode: letterbox  # fit the frame into the network input keeping its aspect ratio (padding) or stretched [letterbox|stretch] default letterbox
   input_width: 0  # network input width, a multiple of 32; 0 = the cfg's [net] width [px] default 0, range [0, 4096]
