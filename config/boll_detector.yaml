@@ -15,6 +15,9 @@ detector:
   input_width: 0  # network input width, a multiple of 32; 0 = the cfg's [net] width [px] default 0, range [0, 4096]
   input_height: 0  # network input height, a multiple of 32; 0 = the cfg's [net] height [px] default 0, range [0, 4096]
   classes: []  # class ids to report; empty = every class [class id] default [], range [0, 9999]
+  flip_pass: false  # test-time augmentation: also run the horizontally mirrored frame (at every input size) and fuse the passes (a box's score is the mean over the passes, 0 for a pass that missed it); each pass costs a forward pass [bool] default false
+  extra_input_widths: []  # test-time augmentation: further passes at these input widths, multiples of 32 (the height scaled alike, rounded to a multiple of 32); empty = none [px] default [], range [32, 4096]
+  fusion_iou: 0.55  # with several passes: boxes of two passes overlapping at least this are one object [1] default 0.55, range [0.05, 1]
 stereo:
   method: sgbm  # semi-global matching of the box's rows (robust to partial occlusion) or ZNCC template matching [sgbm|zncc] default sgbm
   min_disparity: 30  # smallest disparity searched (farthest boll: f B / d) [px] default 30, range [1, 1000]

@@ -14,12 +14,15 @@ detector:
   class_names: config/models/boll_field.names  # .names file, one class per line; a relative path is relative to the package directory [text] default config/models/boll_tiny.names
   backend: default  # OpenCV DNN backend (cuda needs an OpenCV built with CUDA, e.g. the Jetson's; without it the CPU is used) [default|opencv|cuda] default default
   target: cpu  # OpenCV DNN target device [cpu|cuda|cuda_fp16] default cpu
-  confidence_threshold: 0.45  # keep detections with objectness x class probability at least this; the field model's operating point, chosen on the validation set, see docs/detection_training.md [1] default 0.5, range [0, 1]
+  confidence_threshold: 0.40  # keep detections with objectness x class probability at least this; the field model's operating point, chosen on the validation set (lowest with precision >= 0.9 on the rendered and field-scene validation sets), see docs/detection_training.md [1] default 0.5, range [0, 1]
   nms_threshold: 0.3  # IoU above which the lower-scoring box of the same class is suppressed; 0.3 since the retrained models box parts of a boll beside the whole one (at 0.45 the boll_detector_sim rostest saw 15 % of the bolls get a second track id) [1] default 0.45, range [0, 1]
   resize_mode: letterbox  # fit the frame into the network input keeping its aspect ratio (padding) or stretched [letterbox|stretch] default letterbox
-  input_width: 896  # network input width, a multiple of 32; 0 = the cfg's [net] width; 896 (the cfg says 608) is the field model's operating point, chosen on the real and field-scene validation sets, see docs/detection_training.md [px] default 0, range [0, 4096]
+  input_width: 896  # network input width, a multiple of 32; 0 = the cfg's [net] width; 896, as the cfg: the field model was fine-tuned at 896 (its last stage), the size chosen on the real and field-scene validation sets, see docs/detection_training.md [px] default 0, range [0, 4096]
   input_height: 896  # network input height, a multiple of 32; 0 = the cfg's [net] height; 896 with input_width [px] default 0, range [0, 4096]
   classes: []  # class ids to report; empty = every class [class id] default [], range [0, 9999]
+  flip_pass: false  # test-time augmentation: also run the horizontally mirrored frame (at every input size) and fuse the passes (a box's score is the mean over the passes, 0 for a pass that missed it); each pass costs a forward pass [bool] default false
+  extra_input_widths: []  # test-time augmentation: further passes at these input widths, multiples of 32 (the height scaled alike, rounded to a multiple of 32); empty = none [px] default [], range [32, 4096]
+  fusion_iou: 0.55  # with several passes: boxes of two passes overlapping at least this are one object [1] default 0.55, range [0.05, 1]
 stereo:
   method: sgbm  # semi-global matching of the box's rows (robust to partial occlusion) or ZNCC template matching [sgbm|zncc] default sgbm
   min_disparity: 30  # smallest disparity searched (farthest boll: f B / d) [px] default 30, range [1, 1000]

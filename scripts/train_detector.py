@@ -200,8 +200,11 @@ def choose_confidence(ev, min_precision):
     return th, p, r, "best F1 (no confidence reaches precision %.2f)" % min_precision
 
 
-def evaluate(prefix, eval_set, nms_iou):
+def evaluate(prefix, eval_set, nms_iou, size=None):
+    """Evaluator of PREFIX's model over eval_set, at its cfg's input or at size (w, h)."""
     det = darknet.CvDetector(prefix)
+    if size:
+        det.width, det.height = size
     ev = metrics.Evaluator(0.5)
     for _, bgr, labels, ignore in eval_set:
         rows, geom = det.forward_image(bgr)
@@ -436,7 +439,7 @@ def main(argv=None):
         log("== model from %s (%dx%d), anchors %s" % (args.init, net_w, net_h, model.sections[model.heads[0]]["anchors"]))
         c0 = recommended_conf(args.init, args.conf or 0.5)
         for name, es in eval_loaded:
-            before[name] = (evaluate(args.init, es, args.nms), c0)
+            before[name] = (evaluate(args.init, es, args.nms, (net_w, net_h)), c0)  # at the training input
     else:
         k = n_anchors(args.pretrained) if args.pretrained else 6
         anchors, fit = kmeans_anchors(samples, k, args.seed)
@@ -494,7 +497,7 @@ def main(argv=None):
             log("    conf %.2f: precision %.4f recall %.4f (tp %d fp %d fn %d, %d on difficult boxes)%s" % (
                 th, p, r, tp, fp, fn, ev.ignored(th), "   <- chosen" if abs(th - args.conf) < 1e-9 else ""))
         if name in before:
-            log("    before (%s): %s" % (args.init, describe(*before[name])))
+            log("    before (%s at %dx%d): %s" % (args.init, net_w, net_h, describe(*before[name])))
         log("    after: %s" % describe(ev, args.conf))
         summary.append("%s: P %.3f R %.3f AP %.3f" % ((name,) + ev.at(args.conf)[:2] + (ev.ap(),)))
     ms, fw, fh = time_frames(args.out, check_set)

@@ -27,6 +27,11 @@ std::vector<std::string> DetectorParams::validate() const {
   if (input_height % 32 != 0)
     errors.push_back("input_height = " + std::to_string(input_height) +
                      " is not a multiple of 32 (0 = from the cfg)");
+  for (size_t i = 0; i < extra_input_widths.size(); ++i)
+    if (std::isfinite(extra_input_widths[i]) &&
+        std::fmod(extra_input_widths[i], 32.0) != 0.0)
+      errors.push_back("extra_input_widths[" + std::to_string(i) + "] = " +
+                       std::to_string(extra_input_widths[i]) + " is not a multiple of 32");
   for (size_t i = 0; i < classes.size(); ++i)
     if (std::isfinite(classes[i]) && classes[i] != std::floor(classes[i]))
       errors.push_back("classes[" + std::to_string(i) + "] = " + std::to_string(classes[i]) +
@@ -48,6 +53,9 @@ DetectorParams resolveModelPaths(const DetectorParams& params, const std::string
 }
 
 namespace {
+
+// [1] with several passes, each keeps boxes down to this score for the fusion.
+constexpr double kPassFloor = 0.01;
 
 void requireReadable(const std::string& path, const char* what) {
   std::ifstream in(path, std::ios::binary);
@@ -99,6 +107,20 @@ Detector::Detector(const DetectorParams& params) : params_(params), impl_(new Im
     throw std::runtime_error("Detector: no [net] width/height in '" + params.model_cfg +
                              "' and none configured");
 
+  // The passes: the configured input, then each extra width (height scaled alike), each also
+  // mirrored with flip_pass.
+  std::vector<cv::Size> sizes{input_size_};
+  for (const double w : params.extra_input_widths) {
+    const int width = static_cast<int>(w);
+    const double h = input_size_.height * (w / input_size_.width);
+    const int height = std::max(32, static_cast<int>(std::lround(h / 32.0)) * 32);
+    sizes.emplace_back(width, height);
+  }
+  for (const cv::Size& size : sizes) {
+    passes_.push_back({size, false});
+    if (params.flip_pass) passes_.push_back({size, true});
+  }
+
   if (!params.class_names.empty()) {
     class_names_ = readClassNames(params.class_names);
     for (const int c : info.yolo_classes)
@@ -134,17 +156,28 @@ Detector::Detector(const DetectorParams& params) : params_(params), impl_(new Im
 
   // One forward pass now: a cfg/weights mismatch or an unsupported layer fails here, at load,
   // instead of on the first frame.
-  try {
-    cv::Mat probe(input_size_, CV_8UC3, cv::Scalar::all(127));
-    forward(probe);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error("Detector: model " + files + " does not run at " +
-                             std::to_string(input_size_.width) + "x" +
-                             std::to_string(input_size_.height) + ": " + e.what());
+  for (const Pass& pass : passes_) {
+    try {
+      cv::Mat probe(pass.input, CV_8UC3, cv::Scalar::all(127));
+      forward(probe, pass.input, nullptr);
+    } catch (const cv::Exception& e) {
+      throw std::runtime_error("Detector: model " + files + " does not run at " +
+                               std::to_string(pass.input.width) + "x" +
+                               std::to_string(pass.input.height) + ": " + e.what());
+    }
   }
 }
 
 Detector::~Detector() = default;
+
+std::string Detector::passesDescription() const {
+  if (passes_.size() == 1) return "1 pass";
+  std::string text = std::to_string(passes_.size()) + " passes fused:";
+  for (size_t i = 0; i < passes_.size(); ++i)
+    text += (i ? ", " : " ") + std::to_string(passes_[i].input.width) + "x" +
+            std::to_string(passes_[i].input.height) + (passes_[i].mirrored ? " mirrored" : "");
+  return text;
+}
 
 std::string Detector::className(int class_id) const {
   if (class_id >= 0 && class_id < static_cast<int>(class_names_.size())) return class_names_[class_id];
@@ -152,6 +185,10 @@ std::string Detector::className(int class_id) const {
 }
 
 std::vector<cv::Mat> Detector::forward(const cv::Mat& image, Letterbox* lb_out) {
+  return forward(image, input_size_, lb_out);
+}
+
+std::vector<cv::Mat> Detector::forward(const cv::Mat& image, cv::Size input_size, Letterbox* lb_out) {
   std::vector<cv::Mat> outs;
   if (image.empty() || image.depth() != CV_8U) return outs;
   cv::Mat bgr;
@@ -159,7 +196,7 @@ std::vector<cv::Mat> Detector::forward(const cv::Mat& image, Letterbox* lb_out) 
   else if (image.channels() == 1) cv::cvtColor(image, bgr, cv::COLOR_GRAY2BGR);
   else if (image.channels() == 4) cv::cvtColor(image, bgr, cv::COLOR_BGRA2BGR);
   else return outs;
-  const Letterbox lb = computeResize(bgr.size(), input_size_, params_.resize_mode);
+  const Letterbox lb = computeResize(bgr.size(), input_size, params_.resize_mode);
   const cv::Mat input = applyLetterbox(bgr, lb);
   if (input.empty()) return outs;
   const cv::Mat blob = cv::dnn::blobFromImage(input, 1.0 / 255.0, cv::Size(), cv::Scalar(),
@@ -175,10 +212,23 @@ std::vector<Detection> Detector::detect(const cv::Mat& bgr) {
 }
 
 std::vector<Detection> Detector::detect(const cv::Mat& bgr, double confidence_threshold) {
+  if (passes_.size() == 1) return detectPass(bgr, passes_.front(), confidence_threshold);
+  // Each pass keeps its weak boxes too: a box another pass is sure of gets their mean.
+  const double pass_floor = std::min(confidence_threshold, kPassFloor);
+  std::vector<std::vector<Detection>> per_pass;
+  for (const Pass& pass : passes_) per_pass.push_back(detectPass(bgr, pass, pass_floor));
+  return fusePasses(per_pass, params_.nms_threshold, params_.fusion_iou, confidence_threshold);
+}
+
+std::vector<Detection> Detector::detectPass(const cv::Mat& frame, const Pass& pass,
+                                            double confidence_threshold) {
+  cv::Mat mirrored;
+  if (pass.mirrored && !frame.empty()) cv::flip(frame, mirrored, 1);
+  const cv::Mat& bgr = pass.mirrored ? mirrored : frame;
   Letterbox lb;
-  const std::vector<cv::Mat> outs = forward(bgr, &lb);
+  const std::vector<cv::Mat> outs = forward(bgr, pass.input, &lb);
   std::vector<Detection> candidates;
-  const double nw = input_size_.width, nh = input_size_.height;
+  const double nw = pass.input.width, nh = pass.input.height;
   for (const cv::Mat& out : outs) {
     if (out.dims != 2 || out.type() != CV_32F || out.cols < 6) continue;
     const int classes = out.cols - 5;
@@ -199,8 +249,9 @@ std::vector<Detection> Detector::detect(const cv::Mat& bgr, double confidence_th
       if (!std::isfinite(cx) || !std::isfinite(cy) || !std::isfinite(w) || !std::isfinite(h) ||
           w <= 0 || h <= 0)
         continue;
-      const cv::Rect2d box = toImage(lb, cv::Rect2d(cx - 0.5 * w, cy - 0.5 * h, w, h));
+      cv::Rect2d box = toImage(lb, cv::Rect2d(cx - 0.5 * w, cy - 0.5 * h, w, h));
       if (box.width <= 0 || box.height <= 0) continue;
+      if (pass.mirrored) box.x = bgr.cols - box.x - box.width;
       candidates.push_back({box, std::min(1.0f, score), best});
     }
   }

@@ -13,6 +13,20 @@ bool finiteBox(const cv::Rect2d& r) {
   return std::isfinite(r.x) && std::isfinite(r.y) && std::isfinite(r.width) &&
          std::isfinite(r.height);
 }
+
+// Detections as the parallel arrays nmsIndices() takes.
+struct Columns {
+  std::vector<cv::Rect2d> boxes;
+  std::vector<float> scores;
+  std::vector<int> classes;
+  explicit Columns(const std::vector<Detection>& detections) {
+    for (const auto& d : detections) {
+      boxes.push_back(d.box);
+      scores.push_back(d.confidence);
+      classes.push_back(d.class_id);
+    }
+  }
+};
 }  // namespace
 
 double iou(const cv::Rect2d& a, const cv::Rect2d& b) {
@@ -52,17 +66,51 @@ std::vector<int> nmsIndices(const std::vector<cv::Rect2d>& boxes, const std::vec
 }
 
 std::vector<Detection> nms(const std::vector<Detection>& detections, double iou_threshold) {
-  std::vector<cv::Rect2d> boxes;
-  std::vector<float> scores;
-  std::vector<int> classes;
-  for (const auto& d : detections) {
-    boxes.push_back(d.box);
-    scores.push_back(d.confidence);
-    classes.push_back(d.class_id);
-  }
+  const Columns c(detections);
   std::vector<Detection> out;
-  for (const int i : nmsIndices(boxes, scores, classes, iou_threshold)) out.push_back(detections[i]);
+  for (const int i : nmsIndices(c.boxes, c.scores, c.classes, iou_threshold)) out.push_back(detections[i]);
   return out;
+}
+
+std::vector<Detection> fusePasses(const std::vector<std::vector<Detection>>& passes, double nms_iou,
+                                  double match_iou, double confidence_threshold) {
+  std::vector<Detection> all;
+  std::vector<size_t> pass_of;
+  for (size_t p = 0; p < passes.size(); ++p)
+    for (const auto& d : passes[p]) {
+      all.push_back(d);
+      pass_of.push_back(p);
+    }
+  if (passes.empty()) return {};
+  const Columns c(all);
+  const std::vector<cv::Rect2d>& boxes = c.boxes;
+  const std::vector<float>& scores = c.scores;
+  const std::vector<int>& classes = c.classes;
+  const double n = static_cast<double>(passes.size());
+  std::vector<Detection> fused;
+  for (const int k : nmsIndices(boxes, scores, classes, nms_iou)) {
+    double sum = 0.0, x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0;
+    for (size_t p = 0; p < passes.size(); ++p) {
+      int best = -1;
+      for (size_t j = 0; j < all.size(); ++j)
+        if (pass_of[j] == p && classes[j] == classes[k] && iou(boxes[j], boxes[k]) >= match_iou &&
+            (best < 0 || scores[j] > scores[best]))
+          best = static_cast<int>(j);
+      if (best < 0) continue;
+      const double w = scores[best];
+      const cv::Rect2d& b = boxes[best];
+      sum += w;
+      x0 += w * b.x;
+      y0 += w * b.y;
+      x1 += w * (b.x + b.width);
+      y1 += w * (b.y + b.height);
+    }
+    const double score = sum / n;
+    if (!(sum > 0.0) || score < confidence_threshold) continue;
+    fused.push_back({cv::Rect2d(x0 / sum, y0 / sum, (x1 - x0) / sum, (y1 - y0) / sum),
+                     static_cast<float>(std::min(1.0, score)), classes[k]});
+  }
+  return nms(fused, nms_iou);
 }
 
 }  // namespace perception

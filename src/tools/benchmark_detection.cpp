@@ -172,7 +172,8 @@ int main(int argc, char** argv) {
   const int64_t weights_bytes = static_cast<int64_t>(std::ifstream(p.model_weights, std::ios::binary | std::ios::ate).tellg());
 
   std::cout << "model " << name << ": " << p.model_cfg << " (network input " << det->inputSize().width << "x"
-            << det->inputSize().height << ", " << p.resize_mode << ", " << det->backendDescription()
+            << det->inputSize().height << ", " << p.resize_mode << ", " << det->passesDescription() << ", "
+            << det->backendDescription()
             << ", OpenCV threads " << cv::getNumThreads() << ")\n"
             << "parameters " << info.parameters << ", weights " << weights_bytes / 1e6 << " MB\n"
             << "load " << load_ms << " ms (includes one forward pass), first frame " << first_ms << " ms\n"
@@ -184,7 +185,8 @@ int main(int argc, char** argv) {
     out << "{\n  \"name\": " << jsonString(name) << ",\n  \"model\": " << jsonString(p.model_cfg)
         << ",\n  \"config\": " << (config.empty() ? "null" : jsonString(config))
         << ",\n  \"input_width\": " << det->inputSize().width
-        << ",\n  \"input_height\": " << det->inputSize().height << ",\n  \"parameters\": " << info.parameters
+        << ",\n  \"input_height\": " << det->inputSize().height
+        << ",\n  \"passes\": " << det->passes().size() << ",\n  \"parameters\": " << info.parameters
         << ",\n  \"weights_bytes\": " << weights_bytes << ",\n  \"classes\": " << det->classNames().size()
         << ",\n  \"threads\": " << cv::getNumThreads() << ",\n  \"frame_width\": " << width
         << ",\n  \"frame_height\": " << height << ",\n  \"frames\": " << frames

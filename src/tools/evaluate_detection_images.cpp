@@ -224,7 +224,7 @@ int runImages(const EvalOptions& o) {
   std::cout << "config      " << config_file << (o.model.empty() ? "" : " (model from --model)") << "\n"
             << "model       " << dp.model_cfg << " (" << model_classes << (model_classes == 1 ? " class" : " classes")
             << "; input " << det->inputSize().width << "x" << det->inputSize().height << ", " << dp.resize_mode
-            << ", " << det->backendDescription() << ")\n"
+            << ", " << det->passesDescription() << ", " << det->backendDescription() << ")\n"
             << "confidence  " << opt.confidence_threshold << " (" << src_conf << "), NMS " << dp.nms_threshold << " ("
             << src_nms << "), IoU " << opt.iou_threshold << "\n"
             << "classes     " << classes_text.str() << (o.classes.empty() ? "" : " (--classes)") << "\n"
@@ -348,7 +348,10 @@ int runImages(const EvalOptions& o) {
                        {"threads", std::to_string(cv::getNumThreads())},
                        {"input_width", std::to_string(det->inputSize().width)},
                        {"input_height", std::to_string(det->inputSize().height)},
-                       {"resize_mode", jsonString(dp.resize_mode)}, {"config", jsonString(config_file)},
+                       {"resize_mode", jsonString(dp.resize_mode)},
+                       {"passes", std::to_string(det->passes().size())},
+                       {"passes_description", jsonString(det->passesDescription())},
+                       {"config", jsonString(config_file)},
                        {"model_cfg", jsonString(dp.model_cfg)}, {"model_weights", jsonString(dp.model_weights)},
                        {"model_classes", std::to_string(model_classes)}, {"classes", classes_json.str()},
                        {"per_class", per_class.str()}, {"excluded_truths", excluded.str()},

@@ -78,7 +78,7 @@ class TrainRealTest(unittest.TestCase):
             self.assertIn("'other_class'", text)
             self.assertIn("crops: 50 % from the real sets", text)
             self.assertRegex(text, r"confidence threshold \d\.\d\d: .* on the validation set")
-            before = re.search(r"before \(.*boll_tiny\): precision ([\d.]+) recall ([\d.]+)", text)
+            before = re.search(r"before \(.*boll_tiny at 640x352\): precision ([\d.]+) recall ([\d.]+)", text)
             after = re.search(r"after: precision ([\d.]+) recall ([\d.]+)", text)
             self.assertIsNotNone(before, text[-2000:])
             self.assertIsNotNone(after, text[-2000:])

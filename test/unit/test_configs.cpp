@@ -149,9 +149,10 @@ std::vector<std::string> valueLines(const std::string& file, const std::set<std:
 TEST(Configs, FieldDetectorConfigDiffersOnlyInModelAndOperatingPoint) {
   // config/boll_detector_field.yaml (rover.launch) and config/boll_detector.yaml (simulation)
   // hold the same keys in the same order; only the model and its operating point (confidence,
-  // input size) differ.
+  // input size, test-time augmentation) differ.
   const std::set<std::string> model_keys{"model_cfg",  "model_weights", "class_names", "confidence_threshold",
-                                         "input_width", "input_height"};
+                                         "input_width", "input_height", "flip_pass", "extra_input_widths",
+                                         "fusion_iou"};
   const auto fast = valueLines("boll_detector.yaml", model_keys);
   const auto field = valueLines("boll_detector_field.yaml", model_keys);
   ASSERT_GT(fast.size(), 30u);

@@ -206,3 +206,35 @@ TEST(Detector, ParamsAreChecked) {
   EXPECT_EQ(resolvePath("/abs/a.cfg", "/pkg"), "/abs/a.cfg");
   EXPECT_EQ(resolveModelPaths(DetectorParams(), "/pkg/").model_weights, "/pkg/config/models/boll_tiny.weights");
 }
+
+TEST(Detector, MirroredPassFindsTheSameBollInTheFramesPixels) {
+  // The 1x1 network scores each pixel by its colour alone: white 0.473, black 0.354.  One
+  // white pixel at column 10 of a black frame: both passes see it, the mirrored one at column
+  // 53, mapped back to column 10, so the fused object keeps the white score.  Mapped back wrongly
+  // it would meet only black boxes (fused mean below the threshold) and nothing would be found.
+  const std::string prefix = writeModel("perception_flip");
+  DetectorParams p = paramsFor(prefix);
+  p.confidence_threshold = 0.42;
+  p.flip_pass = true;
+  Detector det(p);
+  ASSERT_EQ(det.passes().size(), 2u);
+  EXPECT_FALSE(det.passes()[0].mirrored);
+  EXPECT_TRUE(det.passes()[1].mirrored);
+  cv::Mat frame(32, 64, CV_8UC3, cv::Scalar::all(0));
+  frame.at<cv::Vec3b>(16, 30) = cv::Vec3b(255, 255, 255);
+  const auto t = rawHead(255, 255, 255);
+  const double white = sigmoid(t[4]) * sigmoid(t[5]);
+  ASSERT_GT(white, p.confidence_threshold);
+  const auto dets = det.detect(frame);
+  ASSERT_EQ(dets.size(), 1u);
+  EXPECT_NEAR(dets[0].confidence, white, 1e-4);
+  // The passes put the centre at 30 + s and 30 + 1 - s (s = sigmoid(tx)); the fused box at the mean.
+  EXPECT_NEAR(dets[0].box.x + 0.5 * dets[0].box.width, 30.5, 0.05);
+  // Extra input sizes: the height follows the width's scale, each also mirrored.
+  p.extra_input_widths = {128};
+  Detector two_sizes(p);
+  ASSERT_EQ(two_sizes.passes().size(), 4u);
+  EXPECT_EQ(two_sizes.passes()[2].input, cv::Size(128, 64));
+  p.extra_input_widths = {100};
+  EXPECT_EQ(p.validate().size(), 1u);
+}

@@ -42,3 +42,24 @@ TEST(Nms, SuppressesOverlapsOfTheSameClassOnly) {
   EXPECT_EQ(idx, (std::vector<int>{1, 4, 3}));
   EXPECT_TRUE(nmsIndices(boxes, {0.5f}, {}, 0.45).empty());  // size mismatch
 }
+
+TEST(Nms, FusedPassesAverageScoresAndBoxes) {
+  // Pass A: a boll at 0.8 and a second one only it sees (0.9); pass B: the first boll at 0.6,
+  // shifted 2 px, and a class-1 box on it that must not join it.
+  const std::vector<Detection> a{{cv::Rect2d(10, 10, 40, 40), 0.8f, 0}, {cv::Rect2d(200, 10, 40, 40), 0.9f, 0}};
+  const std::vector<Detection> b{{cv::Rect2d(12, 10, 40, 40), 0.6f, 0}, {cv::Rect2d(11, 10, 40, 40), 0.7f, 1}};
+  const auto fused = fusePasses({a, b}, 0.3, 0.55, 0.3);
+  ASSERT_EQ(fused.size(), 3u);
+  EXPECT_NEAR(fused[0].confidence, 0.7, 1e-6);  // (0.8 + 0.6) / 2, best first
+  EXPECT_EQ(fused[0].class_id, 0);
+  EXPECT_NEAR(fused[0].box.x, (0.8 * 10 + 0.6 * 12) / 1.4, 1e-6);  // float scores
+  EXPECT_NEAR(fused[0].box.width, 40.0, 1e-6);
+  EXPECT_NEAR(fused[1].confidence, 0.45, 1e-6);  // 0.9 seen once of two passes
+  EXPECT_NEAR(fused[1].box.x, 200.0, 1e-6);
+  EXPECT_EQ(fused[2].class_id, 1);
+  EXPECT_NEAR(fused[2].confidence, 0.35, 1e-6);
+  // A threshold above the one-pass box drops it; no passes or empty passes give nothing.
+  EXPECT_EQ(fusePasses({a, b}, 0.3, 0.55, 0.5).size(), 1u);
+  EXPECT_TRUE(fusePasses({}, 0.3, 0.55, 0.1).empty());
+  EXPECT_TRUE(fusePasses({{}, {}}, 0.3, 0.55, 0.1).empty());
+}

@@ -34,6 +34,9 @@ struct DetectorParams {
   int input_width = 0;                ///< [px] network input; 0 = the cfg's [net] width
   int input_height = 0;               ///< [px] 0 = the cfg's [net] height
   std::vector<double> classes;        ///< class ids to keep; empty = all
+  bool flip_pass = false;             ///< also run the mirrored frame and fuse (fusePasses)
+  std::vector<double> extra_input_widths;  ///< [px] further passes at these input widths
+  double fusion_iou = 0.55;           ///< IoU at which boxes of two passes are one object
 
   template <class V>
   void visit(V& v) {
@@ -59,6 +62,15 @@ struct DetectorParams {
               "network input height, a multiple of 32; 0 = the cfg's [net] height");
     v.numbers("classes", classes, 0, 0.0, 9999.0, "class id",
               "class ids to report; empty = every class");
+    v.flag("flip_pass", flip_pass,
+           "test-time augmentation: also run the horizontally mirrored frame (at every input "
+           "size) and fuse the passes");
+    v.numbers("extra_input_widths", extra_input_widths, 0, 32.0, 4096.0, "px",
+              "test-time augmentation: further passes at these input widths (multiples of 32; "
+              "the height scaled alike, rounded to a multiple of 32); empty = none");
+    v.number("fusion_iou", fusion_iou, 0.05, 1.0, "1",
+             "with several passes: boxes of two passes overlapping at least this are one object "
+             "(its score is the mean over the passes, 0 for a pass that missed it)");
   }
   /// Range checks, plus input sizes that are multiples of 32 and whole class ids.
   std::vector<std::string> validate() const;
@@ -82,7 +94,8 @@ class Detector {
   Detector& operator=(const Detector&) = delete;
 
   /// Detections in image pixels, best first, at the configured confidence threshold.  Empty for
-  /// an empty image or a depth other than 8 bit; 1- and 4-channel images are converted.
+  /// an empty image or a depth other than 8 bit; 1- and 4-channel images are converted.  With
+  /// several passes (flip_pass, extra_input_widths) the passes' fusion (fusePasses in nms.h).
   std::vector<Detection> detect(const cv::Mat& bgr);
   /// Same with another confidence threshold (evaluation: AP needs low-scoring boxes too).
   std::vector<Detection> detect(const cv::Mat& bgr, double confidence_threshold);
@@ -90,8 +103,19 @@ class Detector {
   /// Raw output blobs of the unconnected output layers for `bgr` (rows: cx, cy, w, h normalised
   /// to the network input, objectness, per-class scores).  `lb` receives the fitting used.
   std::vector<cv::Mat> forward(const cv::Mat& bgr, Letterbox* lb = nullptr);
+  /// Same at another input size (a multiple of 32).
+  std::vector<cv::Mat> forward(const cv::Mat& bgr, cv::Size input, Letterbox* lb);
 
   cv::Size inputSize() const { return input_size_; }
+  /// Every pass detect() runs: input size and mirroring (one entry without test-time
+  /// augmentation).
+  struct Pass {
+    cv::Size input;
+    bool mirrored = false;
+  };
+  const std::vector<Pass>& passes() const { return passes_; }
+  /// "1 pass", or "4 passes fused: 896x896, 896x896 mirrored, 608x608, 608x608 mirrored".
+  std::string passesDescription() const;
   const std::vector<std::string>& classNames() const { return class_names_; }
   /// Name of a class id ("class_<id>" when unknown).
   std::string className(int class_id) const;
@@ -107,7 +131,11 @@ class Detector {
   std::vector<std::string> class_names_;
   std::vector<bool> keep_class_;  // empty = keep all
   cv::Size input_size_;
+  std::vector<Pass> passes_;
   std::string backend_description_;
+
+  // One pass: decoded, mapped to `bgr`'s pixels, suppressed.
+  std::vector<Detection> detectPass(const cv::Mat& bgr, const Pass& pass, double confidence_threshold);
 };
 
 }  // namespace perception

@@ -29,5 +29,15 @@ std::vector<int> nmsIndices(const std::vector<cv::Rect2d>& boxes, const std::vec
 /// NMS over detections (class-aware); the result is sorted by decreasing confidence.
 std::vector<Detection> nms(const std::vector<Detection>& detections, double iou_threshold);
 
+/// Fuses the detections of several passes over one frame (test-time augmentation: a mirrored
+/// frame, other input sizes), each already suppressed and in frame pixels.  The union is
+/// suppressed at `nms_iou`; each kept box becomes one object whose confidence is the mean over
+/// the passes of that pass's best same-class box overlapping it with IoU >= `match_iou` (0 for a
+/// pass without one) and whose box is the confidence-weighted mean of those boxes.  An object
+/// every pass sees keeps its score; one that a single pass of n sees gets 1/n of it.  Returns
+/// the objects scoring at least `confidence_threshold`, suppressed again, best first.
+std::vector<Detection> fusePasses(const std::vector<std::vector<Detection>>& passes, double nms_iou,
+                                  double match_iou, double confidence_threshold);
+
 }  // namespace perception
 }  // namespace cotton_rover
