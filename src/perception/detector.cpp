@@ -154,16 +154,16 @@ Detector::Detector(const DetectorParams& params) : params_(params), impl_(new Im
                            " is not available in this OpenCV build)";
   }
 
-  // One forward pass now: a cfg/weights mismatch or an unsupported layer fails here, at load,
-  // instead of on the first frame.
-  for (const Pass& pass : passes_) {
+  // One forward pass per input size now (a mirrored pass runs at its size too): a cfg/weights
+  // mismatch or an unsupported layer fails here, at load, instead of on the first frame.
+  for (const cv::Size& size : sizes) {
     try {
-      cv::Mat probe(pass.input, CV_8UC3, cv::Scalar::all(127));
-      forward(probe, pass.input, nullptr);
+      cv::Mat probe(size, CV_8UC3, cv::Scalar::all(127));
+      forward(probe, size, nullptr);
     } catch (const cv::Exception& e) {
       throw std::runtime_error("Detector: model " + files + " does not run at " +
-                               std::to_string(pass.input.width) + "x" +
-                               std::to_string(pass.input.height) + ": " + e.what());
+                               std::to_string(size.width) + "x" + std::to_string(size.height) +
+                               ": " + e.what());
     }
   }
 }

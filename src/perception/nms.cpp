@@ -74,6 +74,7 @@ std::vector<Detection> nms(const std::vector<Detection>& detections, double iou_
 
 std::vector<Detection> fusePasses(const std::vector<std::vector<Detection>>& passes, double nms_iou,
                                   double match_iou, double confidence_threshold) {
+  if (passes.empty()) return {};
   std::vector<Detection> all;
   std::vector<size_t> pass_of;
   for (size_t p = 0; p < passes.size(); ++p)
@@ -81,7 +82,6 @@ std::vector<Detection> fusePasses(const std::vector<std::vector<Detection>>& pas
       all.push_back(d);
       pass_of.push_back(p);
     }
-  if (passes.empty()) return {};
   const Columns c(all);
   const std::vector<cv::Rect2d>& boxes = c.boxes;
   const std::vector<float>& scores = c.scores;
