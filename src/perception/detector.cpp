@@ -56,6 +56,8 @@ namespace {
 
 // [1] with several passes, each keeps boxes down to this score for the fusion.
 constexpr double kPassFloor = 0.01;
+// With box voting, candidates down to this score vote on the boxes they overlap.
+constexpr double kVoteFloor = 0.05;
 
 void requireReadable(const std::string& path, const char* what) {
   std::ifstream in(path, std::ios::binary);
@@ -228,6 +230,8 @@ std::vector<Detection> Detector::detectPass(const cv::Mat& frame, const Pass& pa
   Letterbox lb;
   const std::vector<cv::Mat> outs = forward(bgr, pass.input, &lb);
   std::vector<Detection> candidates;
+  const bool voting = params_.box_voting_iou > 0.0;
+  const double candidate_floor = voting ? std::min(confidence_threshold, kVoteFloor) : confidence_threshold;
   const double nw = pass.input.width, nh = pass.input.height;
   for (const cv::Mat& out : outs) {
     if (out.dims != 2 || out.type() != CV_32F || out.cols < 6) continue;
@@ -244,7 +248,7 @@ std::vector<Detection> Detector::detectPass(const cv::Mat& frame, const Pass& pa
           best = c;
         }
       }
-      if (best < 0 || !(score >= confidence_threshold) || !std::isfinite(score)) continue;
+      if (best < 0 || !(score >= candidate_floor) || !std::isfinite(score)) continue;
       const double cx = row[0] * nw, cy = row[1] * nh, w = row[2] * nw, h = row[3] * nh;
       if (!std::isfinite(cx) || !std::isfinite(cy) || !std::isfinite(w) || !std::isfinite(h) ||
           w <= 0 || h <= 0)
@@ -255,7 +259,13 @@ std::vector<Detection> Detector::detectPass(const cv::Mat& frame, const Pass& pa
       candidates.push_back({box, std::min(1.0f, score), best});
     }
   }
-  return nms(candidates, params_.nms_threshold);
+  std::vector<Detection> kept = nms(candidates, params_.nms_threshold);
+  if (!voting) return kept;
+  kept = voteBoxes(kept, candidates, params_.box_voting_iou);
+  std::vector<Detection> out;
+  for (const auto& d : kept)
+    if (d.confidence >= confidence_threshold) out.push_back(d);
+  return out;
 }
 
 }  // namespace perception

@@ -72,6 +72,25 @@ std::vector<Detection> nms(const std::vector<Detection>& detections, double iou_
   return out;
 }
 
+std::vector<Detection> voteBoxes(const std::vector<Detection>& kept, const std::vector<Detection>& candidates,
+                                 double vote_iou) {
+  std::vector<Detection> out = kept;
+  for (auto& k : out) {
+    double sum = 0.0, x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0;
+    for (const auto& c : candidates) {
+      if (c.class_id != k.class_id || !(c.confidence > 0.0f) || iou(c.box, k.box) < vote_iou) continue;
+      const double w = c.confidence;
+      sum += w;
+      x0 += w * c.box.x;
+      y0 += w * c.box.y;
+      x1 += w * (c.box.x + c.box.width);
+      y1 += w * (c.box.y + c.box.height);
+    }
+    if (sum > 0.0) k.box = cv::Rect2d(x0 / sum, y0 / sum, (x1 - x0) / sum, (y1 - y0) / sum);
+  }
+  return out;
+}
+
 std::vector<Detection> fusePasses(const std::vector<std::vector<Detection>>& passes, double nms_iou,
                                   double match_iou, double confidence_threshold) {
   if (passes.empty()) return {};

@@ -63,3 +63,21 @@ TEST(Nms, FusedPassesAverageScoresAndBoxes) {
   EXPECT_TRUE(fusePasses({}, 0.3, 0.55, 0.1).empty());
   EXPECT_TRUE(fusePasses({{}, {}}, 0.3, 0.55, 0.1).empty());
 }
+
+TEST(Nms, BoxVotingAveragesTheOverlappingCandidates) {
+  // A kept box at 0.8 and two weaker guesses of the same boll, one shifted 10 px right (IoU 0.6),
+  // one 30 px right (IoU 0.14: another boll's, it must not vote), and a class-1 box that must not.
+  const Detection kept{cv::Rect2d(0, 0, 40, 40), 0.8f, 0};
+  const std::vector<Detection> candidates{kept,
+                                          {cv::Rect2d(10, 0, 40, 40), 0.4f, 0},
+                                          {cv::Rect2d(30, 0, 40, 40), 0.7f, 0},
+                                          {cv::Rect2d(5, 0, 40, 40), 0.9f, 1}};
+  const auto voted = voteBoxes({kept}, candidates, 0.5);
+  ASSERT_EQ(voted.size(), 1u);
+  EXPECT_NEAR(voted[0].box.x, 0.4 * 10 / 1.2, 1e-5);  // (0.8 * 0 + 0.4 * 10) / 1.2
+  EXPECT_NEAR(voted[0].box.width, 40.0, 1e-9);
+  EXPECT_FLOAT_EQ(voted[0].confidence, 0.8f);  // the score is not voted
+  // At a stricter IoU only the box itself votes; with no overlapping candidate the box stays.
+  EXPECT_NEAR(voteBoxes({kept}, candidates, 0.7)[0].box.x, 0.0, 1e-9);
+  EXPECT_NEAR(voteBoxes({kept}, {}, 0.5)[0].box.x, 0.0, 1e-9);
+}

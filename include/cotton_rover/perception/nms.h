@@ -29,6 +29,13 @@ std::vector<int> nmsIndices(const std::vector<cv::Rect2d>& boxes, const std::vec
 /// NMS over detections (class-aware); the result is sorted by decreasing confidence.
 std::vector<Detection> nms(const std::vector<Detection>& detections, double iou_threshold);
 
+/// Box voting: each kept detection's box becomes the confidence-weighted mean of the boxes of
+/// `candidates` of its class that overlap it with IoU >= `vote_iou` (its own among them), so the
+/// box of an object several candidates saw is the consensus, not the single best-scoring guess.
+/// Confidences and classes are unchanged; a kept box no candidate overlaps stays as it is.
+std::vector<Detection> voteBoxes(const std::vector<Detection>& kept, const std::vector<Detection>& candidates,
+                                 double vote_iou);
+
 /// Fuses the detections of several passes over one frame (test-time augmentation: a mirrored
 /// frame, other input sizes), each already suppressed and in frame pixels.  The union is
 /// suppressed at `nms_iou`; each kept box becomes one object whose confidence is the mean over
