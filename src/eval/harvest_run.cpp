@@ -15,6 +15,7 @@
 #include <memory>
 #include <random>
 #include <set>
+#include <tuple>
 #include <stdexcept>
 
 namespace cotton_rover {
@@ -97,7 +98,8 @@ control::Path harvestPathForScenario(const sim::WorldParams& world, const contro
 
 ReachCauses reachCauses(const sim::Field& field, const std::vector<sim::BollState>& start,
                         const ReachEnvelope& reach, const std::map<uint32_t, std::set<uint32_t>>& tracks_at,
-                        const std::set<uint32_t>& attempted, const std::set<uint32_t>& skipped, double match_radius) {
+                        const std::set<uint32_t>& attempted, const std::map<uint32_t, std::string>& skipped,
+                        double match_radius) {
   ReachCauses c;
   c.match_radius = match_radius;
   const std::set<uint32_t> none;
@@ -113,23 +115,52 @@ ReachCauses reachCauses(const sim::Field& field, const std::vector<sim::BollStat
         if (s.count(id)) return true;
       return false;
     };
-    if (!f.reachable) ++c.outside_workspace;
-    else if (ids.empty()) ++c.never_detected;
-    else if (any(attempted)) ++c.attempted_missed;
-    else if (any(skipped)) ++c.skipped_out_of_reach;
-    else ++c.detected_not_attempted;
+    // The last skip message of its tracks: harvest_states words them "... m behind",
+    // "... beyond the path's end", "path finished ...", harvest.cpp "... out of reach ...".
+    std::string skip;
+    for (uint32_t id : ids)
+      if (const auto it = skipped.find(id); it != skipped.end()) skip = it->second;
+    const bool behind = skip.find(" behind") != std::string::npos;
+    const bool path_end = skip.find("path") != std::string::npos;
+    UnreachedBoll u;
+    u.id = f.id;
+    u.arm = envelopePosition(field, 0, f.position, reach);
+    if (!f.reachable) ++c.outside_workspace, u.cause = "outside the workspace";
+    else if (ids.empty()) ++c.never_detected, u.cause = "never tracked";
+    else if (any(attempted)) ++c.attempted_missed, u.cause = "picked at, not engaged";
+    else if (behind) ++c.skipped_behind, u.cause = "skipped behind";
+    else if (path_end) ++c.skipped_path_end, u.cause = "skipped at the path's end";
+    else if (!skip.empty()) ++c.skipped_out_of_reach, u.cause = "judged out of reach";
+    else ++c.detected_not_attempted, u.cause = "tracked, not picked at";
+    c.bolls.push_back(u);
   }
   return c;
+}
+
+std::string formatUnreachedBolls(const ReachCauses& c) {
+  std::string out;
+  char buf[400];
+  for (const UnreachedBoll& u : c.bolls) {
+    std::snprintf(buf, sizeof buf,
+                  "  boll %u: %s; along %.3f m, h %.3f m, height %.3f m; labelled in %d left frames (max "
+                  "visible %.2f); nearest track %.3f m%s%s\n",
+                  u.id, u.cause.c_str(), u.arm.x(), u.arm.y(), u.arm.z(), u.frames_labelled, u.max_visible,
+                  u.nearest_track, u.skip_reason.empty() ? "" : "; ", u.skip_reason.c_str());
+    out += buf;
+  }
+  return out;
 }
 
 std::string formatReachCauses(const ReachCauses& c, int present) {
   char buf[600];
   std::snprintf(buf, sizeof buf,
                 "Never reached: %d of %d present bolls: %d outside the workspace, %d never tracked by stereo "
-                "(no track within %.0f mm), %d picked at but never engaged by the nozzle, %d judged out of the "
-                "arm's reach by the task, %d tracked but never picked at\n",
+                "(no track within %.0f mm), %d picked at but never engaged by the nozzle, %d passed and "
+                "skipped as too far behind, %d skipped at the path's end, %d judged out of the arm's reach "
+                "by the task, %d tracked but never picked at\n",
                 c.never_reached, present, c.outside_workspace, c.never_detected, 1e3 * c.match_radius,
-                c.attempted_missed, c.skipped_out_of_reach, c.detected_not_attempted);
+                c.attempted_missed, c.skipped_behind, c.skipped_path_end, c.skipped_out_of_reach,
+                c.detected_not_attempted);
   return buf;
 }
 
@@ -147,7 +178,7 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
   sim::WorldParams wp = world_params;
   wp.camera.enabled = true;
   // The detector finds the bolls; with truth_detections the renderer's boxes replace it.
-  wp.camera.labels = opt.truth_detections;
+  wp.camera.labels = opt.truth_detections || opt.label_frames;
   sim::World world(wp);
   control::Navigator navigator(nav.navigator);
   const auto path_errors = navigator.setPath(path);
@@ -182,7 +213,10 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
   for (const auto& b : world.field().bolls()) start_states.push_back(b.state);
   // For the reach causes: the track ids seen at each boll, the ids picked at and skipped.
   std::map<uint32_t, std::set<uint32_t>> tracks_at;  // boll id -> track ids
-  std::set<uint32_t> attempted_ids, skipped_ids;
+  std::set<uint32_t> attempted_ids;
+  std::map<uint32_t, std::string> skip_reason;               // track id -> last skip message
+  std::map<uint32_t, double> nearest_track;                  // boll id -> closest track [m]
+  std::map<uint32_t, std::pair<int, double>> labelled;       // boll id -> (frames, max visible)
 
   std::mt19937_64 rng(opt.noise_seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
@@ -246,6 +280,12 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
         frame_results.push_back(fr);
         frame_seconds.push_back(cpu);
       }
+      for (const sim::BollLabel& l : f.left_labels) {
+        if (l.state != sim::BollState::kOpen) continue;
+        auto& seen = labelled[l.boll_id];
+        seen.first += l.visible_fraction >= 0.3;
+        seen.second = std::max(seen.second, l.visible_fraction);
+      }
       if (!fr.ok) continue;
       PendingFrame p;
       p.stamp = stamp;
@@ -254,9 +294,13 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
       for (const auto& b : fr.bolls) {
         if (!b.stereo_valid || b.track_id == 0) continue;
         const auto& bolls = world.field().bolls();
-        for (size_t i = 0; i < bolls.size(); ++i)
-          if (start_states[i] == sim::BollState::kOpen && (bolls[i].position - b.position_odom).norm() <= match)
-            tracks_at[bolls[i].id].insert(b.track_id);
+        for (size_t i = 0; i < bolls.size(); ++i) {
+          if (start_states[i] != sim::BollState::kOpen) continue;
+          const double d = (bolls[i].position - b.position_odom).norm();
+          if (d <= match) tracks_at[bolls[i].id].insert(b.track_id);
+          auto it = nearest_track.emplace(bolls[i].id, d).first;
+          it->second = std::min(it->second, d);
+        }
         task::BollTarget target;
         target.id = b.track_id;
         target.position = b.position_target;
@@ -318,7 +362,9 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
     world.setManipulatorCommand(toSim(manip_cmd));
     for (const auto& e : out.events) {
       if (e.type == task::HarvestEvent::kPickStarted) attempted_ids.insert(e.boll_id);
-      if (e.type == task::HarvestEvent::kBollSkipped) skipped_ids.insert(e.boll_id);
+      if (e.type == task::HarvestEvent::kBollSkipped) {
+        skip_reason[e.boll_id] = e.text;
+      }
     }
     if (opt.keep_log) r.events.insert(r.events.end(), out.events.begin(), out.events.end());
 
@@ -370,8 +416,16 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
       r.message = r.finished ? "finished" : (ended ? out.status.fault : "timeout after " + std::to_string(opt.timeout) + " s");
       r.picking = pickingTable(bollFates(world.field(), start_states, 0, reach), wp.pick,
                                harvest_params.max_attempts, t - t0, max_along);
-      r.reach_causes = reachCauses(world.field(), start_states, reach, tracks_at, attempted_ids, skipped_ids,
+      r.reach_causes = reachCauses(world.field(), start_states, reach, tracks_at, attempted_ids, skip_reason,
                                    r.reach_causes.match_radius);
+      for (UnreachedBoll& u : r.reach_causes.bolls) {
+        if (const auto it = nearest_track.find(u.id); it != nearest_track.end()) u.nearest_track = it->second;
+        if (const auto it = labelled.find(u.id); it != labelled.end())
+          std::tie(u.frames_labelled, u.max_visible) = it->second;
+        if (const auto it = tracks_at.find(u.id); it != tracks_at.end())
+          for (uint32_t track : it->second)
+            if (const auto sk = skip_reason.find(track); sk != skip_reason.end()) u.skip_reason = sk->second;
+      }
       break;
     }
     world.advance(period);

@@ -8,13 +8,18 @@
 namespace cotton_rover {
 namespace eval {
 
-bool insideEnvelope(const sim::Field& field, int row, const Eigen::Vector3d& position,
-                    const ReachEnvelope& env) {
+Eigen::Vector3d envelopePosition(const sim::Field& field, int row, const Eigen::Vector3d& position,
+                                 const ReachEnvelope& env) {
   const Eigen::Vector2d rel = position.head<2>() - field.rowStart(row);
   const double lateral = rel.dot(field.rowLeft());  // + = left of the row centre line
   const double ground = field.height(position.x(), position.y());
-  const double height = position.z() - ground - env.base_z;  // above manipulator_link
-  const double h = env.base_y - lateral;                      // horizontal axis position needed
+  return {rel.dot(field.rowDirection()), env.base_y - lateral, position.z() - ground - env.base_z};
+}
+
+bool insideEnvelope(const sim::Field& field, int row, const Eigen::Vector3d& position,
+                    const ReachEnvelope& env) {
+  const Eigen::Vector3d e = envelopePosition(field, row, position, env);
+  const double h = e.y(), height = e.z();
   return h >= 0.0 && h <= env.horizontal_reach && height >= 0.0 && height <= env.vertical_travel;
 }
 

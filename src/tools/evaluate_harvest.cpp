@@ -169,7 +169,7 @@ int main(int argc, char** argv) {
     else if (a == "--timeout" && next(v)) opt.timeout = std::stod(v);
     else if (a == "--latency" && next(v)) opt.detection_latency = std::stod(v);
     else if (a == "--pose-noise" && next(v)) opt.pose_noise = std::stod(v);
-    else if (a == "--log") print_log = true;
+    else if (a == "--log") print_log = opt.label_frames = true;
     else if (a == "--truth-detections") opt.truth_detections = true;
     else if (a == "--lead-in" && next(v)) lead_in = std::stod(v);
     else if (a == "--seeds" && next(v)) seeds = std::stoi(v);
@@ -269,6 +269,7 @@ int main(int argc, char** argv) {
     }
     std::printf("\n%s", ev::formatPickingTable(r.picking).c_str());
     std::printf("%s", ev::formatReachCauses(r.reach_causes, r.picking.present).c_str());
+    if (print_log) std::printf("%s", ev::formatUnreachedBolls(r.reach_causes).c_str());
     std::printf("\nNavigation: absolute path error [m] of the true base_link (steered on the true pose)\n%s",
                 ev::formatTable2(r.navigation).c_str());
     std::printf("\nharvest: %s (state %s: %s) after %.1f s of sim time; the machine counted %u picked (true: %d), "
@@ -338,6 +339,8 @@ int main(int argc, char** argv) {
       << ", \"outside_workspace\": " << r.reach_causes.outside_workspace
       << ", \"never_tracked\": " << r.reach_causes.never_detected
       << ", \"picked_at_not_engaged\": " << r.reach_causes.attempted_missed
+      << ", \"skipped_behind\": " << r.reach_causes.skipped_behind
+      << ", \"skipped_path_end\": " << r.reach_causes.skipped_path_end
       << ", \"judged_out_of_reach\": " << r.reach_causes.skipped_out_of_reach
       << ", \"tracked_not_picked_at\": " << r.reach_causes.detected_not_attempted << "}"
       << ",\n  \"mean\": " << figuresJson(mean, false) << ",\n  \"worst\": " << figuresJson(worst, false)

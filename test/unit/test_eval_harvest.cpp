@@ -60,14 +60,38 @@ TEST(EvalHarvest, ReachCausesClassifyEveryUnreachedBoll) {
   field.bolls()[inside[1]].state = cs::BollState::kReached;  // reached: not counted
   // inside[2]: never tracked
   tracks[field.bolls()[inside[3]].id] = {31};  // picked at
-  tracks[field.bolls()[inside[4]].id] = {41, 42};  // skipped under its second track
+  tracks[field.bolls()[inside[4]].id] = {41, 42};  // skipped under its second track, behind
   tracks[field.bolls()[inside[5]].id] = {51};  // tracked only
-  const auto c = ev::reachCauses(field, start, reach, tracks, {31, 99}, {42}, 0.05);
+  const auto c = ev::reachCauses(field, start, reach, tracks, {31, 99}, {{42, "boll 42 skipped: 0.551 m behind"}}, 0.05);
   EXPECT_EQ(c.never_reached, 5);
   EXPECT_EQ(c.outside_workspace, 1);
   EXPECT_EQ(c.never_detected, 1);
   EXPECT_EQ(c.attempted_missed, 1);
-  EXPECT_EQ(c.skipped_out_of_reach, 1);
+  EXPECT_EQ(c.skipped_behind, 1);
+  EXPECT_EQ(c.skipped_out_of_reach, 0);
   EXPECT_EQ(c.detected_not_attempted, 1);
   EXPECT_NE(ev::formatReachCauses(c, 7).find("5 of 7"), std::string::npos);
+  // One record per unreached boll, with its cause and where it is for the arm.
+  ASSERT_EQ(c.bolls.size(), 5u);
+  std::map<uint32_t, std::string> cause;
+  for (const auto& u : c.bolls) cause[u.id] = u.cause;
+  EXPECT_EQ(cause[field.bolls()[outside[0]].id], "outside the workspace");
+  EXPECT_EQ(cause[field.bolls()[inside[2]].id], "never tracked");
+  EXPECT_EQ(cause[field.bolls()[inside[4]].id], "skipped behind");
+  // The same boll skipped as out of reach, or at the path's end, falls in those classes.
+  for (const auto& [text, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"boll 42 out of reach (h 0.61, v 0.3 m)", "judged out of reach"},
+           {"boll 42 skipped: 0.2 m beyond the path's end", "skipped at the path's end"}}) {
+    const auto c2 = ev::reachCauses(field, start, reach, tracks, {31, 99}, {{42, text}}, 0.05);
+    for (const auto& u : c2.bolls)
+      if (u.id == field.bolls()[inside[4]].id) {
+        EXPECT_EQ(u.cause, expected) << text;
+      }
+  }
+  for (const auto& u : c.bolls) {
+    const bool arm_inside = u.arm.y() >= 0.0 && u.arm.y() <= reach.horizontal_reach && u.arm.z() >= 0.0 &&
+                            u.arm.z() <= reach.vertical_travel;
+    EXPECT_EQ(arm_inside, u.cause != "outside the workspace") << u.id;
+  }
+  EXPECT_NE(ev::formatUnreachedBolls(c).find("never tracked"), std::string::npos);
 }

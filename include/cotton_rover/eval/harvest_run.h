@@ -11,6 +11,7 @@
 /// (optionally with Gaussian noise; the demo runs the EKF), and detections reach the task a fixed
 /// `detection_latency` after their capture.
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <set>
 #include <string>
@@ -68,7 +69,22 @@ struct HarvestRunOptions {
   /// truth_min_visible; stereo and tracker still run): fast runs for tuning the task.
   bool truth_detections = false;
   double truth_min_visible = 0.3;    ///< [0..1] with truth_detections
+  /// Let the renderer label every frame (costs time), so that the unreached bolls' records say in
+  /// how many frames each was in view.
+  bool label_frames = false;
   HarvestRunObserver* observer = nullptr;  ///< sees every step (not owned; null = none)
+};
+
+/// One present boll the end-effector never reached, with what the run saw of it.
+struct UnreachedBoll {
+  uint32_t id = 0;
+  std::string cause;  ///< outside the workspace | never tracked | picked at, not engaged | skipped behind |
+                      ///< skipped at the path's end | judged out of reach | tracked, not picked at
+  Eigen::Vector3d arm = Eigen::Vector3d::Zero();  ///< truth: along the row, axis position h, height above the arm [m]
+  double nearest_track = std::numeric_limits<double>::infinity();  ///< closest stereo-valid track position [m]
+  int frames_labelled = 0;     ///< left frames in which the renderer labels it (open, visible >= 0.3)
+  double max_visible = 0.0;    ///< its largest visible fraction in a left frame
+  std::string skip_reason;     ///< the machine's last "boll skipped" message on a track of it
 };
 
 /// Why the present bolls that the end-effector never reached were not (ground truth + the
@@ -78,9 +94,12 @@ struct ReachCauses {
   int outside_workspace = 0;       ///< outside the ReachEnvelope
   int never_detected = 0;          ///< no stereo-valid track came within match_radius of it
   int attempted_missed = 0;        ///< a pick started on a track of it, the nozzle never engaged it
+  int skipped_behind = 0;          ///< the rover passed it: skipped as too far behind to creep back
+  int skipped_path_end = 0;        ///< skipped beyond the path's end or once the path was finished
   int skipped_out_of_reach = 0;    ///< the machine judged a track of it out of the arm's reach
   int detected_not_attempted = 0;  ///< tracked, but never picked at (lost, too few sightings, path end)
   double match_radius = 0.05;      ///< a track this close to a boll (3-D, map) is of that boll [m]
+  std::vector<UnreachedBoll> bolls;  ///< each of them (runHarvest fills the sightings in)
 };
 
 struct HarvestRunResult {
@@ -115,14 +134,17 @@ control::Path harvestPathForScenario(const sim::WorldParams& world, const contro
                                      double lead_in);
 
 /// The causes for the present bolls of row 0 that were never reached: `tracks_at[id]` = track ids
-/// seen within `match_radius` of the boll with that id; `attempted` / `skipped` = ids of the machine's
-/// kPickStarted / kBollSkipped events.
+/// seen within `match_radius` of the boll with that id; `attempted` = ids of the machine's
+/// kPickStarted events; `skipped` = id -> text of its last kBollSkipped event (the text tells a boll
+/// left behind, one past the path's end and one out of the arm's reach apart).
 ReachCauses reachCauses(const sim::Field& field, const std::vector<sim::BollState>& start,
                         const ReachEnvelope& reach, const std::map<uint32_t, std::set<uint32_t>>& tracks_at,
-                        const std::set<uint32_t>& attempted, const std::set<uint32_t>& skipped,
+                        const std::set<uint32_t>& attempted, const std::map<uint32_t, std::string>& skipped,
                         double match_radius);
 /// One line for the report.
 std::string formatReachCauses(const ReachCauses& c, int present);
+/// One line per unreached boll (evaluate_harvest --log).
+std::string formatUnreachedBolls(const ReachCauses& c);
 
 /// Run a harvest of `path` on a world built from `world`.  Throws std::invalid_argument for bad
 /// parameters and std::runtime_error when the model cannot be loaded.

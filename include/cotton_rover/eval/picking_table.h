@@ -69,6 +69,10 @@ struct PickingTable {
 };
 
 /// Is a boll at map `position` inside the workspace of a rover centred on row `row` of `field`?
+/// Where `position` is for the arm of a rover on row `row`'s centre line: x = along the row from
+/// its start, y = the horizontal axis position it needs (h), z = its height above manipulator_link.
+Eigen::Vector3d envelopePosition(const sim::Field& field, int row, const Eigen::Vector3d& position,
+                                 const ReachEnvelope& env);
 bool insideEnvelope(const sim::Field& field, int row, const Eigen::Vector3d& position,
                     const ReachEnvelope& env);
 
