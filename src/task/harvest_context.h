@@ -49,6 +49,9 @@ struct HarvestContext {
   std::optional<PickTarget> target;
   double creep_distance = 0.0;
   double motion_end = -std::numeric_limits<double>::infinity();  ///< rover last stopped [s]
+  /// Path progress when FOLLOW paused for a boll (NaN once the rover creeps or follows again):
+  /// what the rover rolls while stopping widens max_creep_back, for it was not the task's choice.
+  double pause_progress = std::numeric_limits<double>::quiet_NaN();
   double harvest_since = -std::numeric_limits<double>::infinity();  ///< HARVEST entered [s]
 
   // Operator requests (consumed by the states).

@@ -53,6 +53,10 @@ class LookState : public HState {
     const bool finished = ns == NavState::kFinished;
     const bool can_creep = ns == NavState::kPaused || ns == NavState::kCreepDone;  // not from IDLE
     const bool pending = c.memory.verificationPending();
+    // How far back a boll may be: max_creep_back, plus what the rover rolled after FOLLOW paused
+    // (a boll that became a candidate as the nozzle passed it is not lost to the stopping distance).
+    const double rolled = std::isfinite(c.pause_progress) ? std::max(0.0, c.progress() - c.pause_progress) : 0.0;
+    const double max_back = p.max_creep_back + rolled;
     const double room_ahead = c.in.nav.path_length > 0.0 ? c.in.nav.path_length - c.progress()
                                                          : std::numeric_limits<double>::infinity();
     // Leaving by FOLLOW or finishing waits for the last verdict (a retry would need the rover
@@ -69,7 +73,7 @@ class LookState : public HState {
       const double x = c.memory.relativeX(*r);
       const bool current = c.target && c.target->id == r->id;
       const bool level = std::fabs(x) <= p.along_tolerance * (current ? 1.3 : 1.0);
-      if (!level && x < -p.max_creep_back) {
+      if (!level && x < -max_back) {
         c.memory.markSkipped(r->id);
         c.event(HarvestEvent::kBollSkipped, r->id, "boll " + std::to_string(r->id) + " skipped: " + mm(-x) + " m behind");
         continue;
@@ -104,7 +108,7 @@ class LookState : public HState {
       if (finished) return Outcome("finished", "path finished, no boll left in reach");
       if (pending) return std::nullopt;
       // Tracks near the nozzle seen too few times yet: the next frame may make them candidates.
-      if (c.memory.maturing(-p.max_creep_back, p.max_creep)) return std::nullopt;
+      if (c.memory.maturing(-max_back, p.max_creep)) return std::nullopt;
       return Outcome("no_boll", cands.empty() ? "no candidate boll" : "no candidate boll near");
     }
     c.target = targetOf(*best);
@@ -140,6 +144,7 @@ class FollowState : public HState {
     c.setTools(false, false);
     park_ = true;
     c.target.reset();
+    c.pause_progress = std::numeric_limits<double>::quiet_NaN();
   }
   Opt tick(HarvestContext& c, double now) override {
     const HarvestParams& p = c.params;
@@ -180,6 +185,7 @@ class FollowState : public HState {
           const double x = c.memory.relativeX(*r);
           if (x >= -p.max_creep_back && x <= p.approach_distance) {
             c.sendNav(Nav::kPause);
+            c.pause_progress = c.progress();
             phase_ = kAwaitPause;
             reason_ = "boll " + std::to_string(r->id) + " " + mm(x) + " m ahead: rover paused";
             break;
@@ -256,6 +262,7 @@ class CreepState : public HState {
  public:
   explicit CreepState(const HarvestParams& p) : HState("CREEP", {"done", "fault"}, p.creep_timeout) {}
   void onEnter(HarvestContext& c, double) override {
+    c.pause_progress = std::numeric_limits<double>::quiet_NaN();  // the task moves the rover now
     const double s = c.progress();
     goal_ = s + c.creep_distance;
     const double v0 = c.planV();

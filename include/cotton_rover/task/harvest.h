@@ -118,7 +118,8 @@ struct HarvestParams {
     v.number("max_creep", max_creep, 0.0, 5.0, "m",
              "while standing, creep to a candidate up to this far ahead (else follow)");
     v.number("max_creep_back", max_creep_back, 0.0, 2.0, "m",
-             "creep back to a candidate up to this far behind (farther: skipped)");
+             "creep back to a candidate up to this far behind (farther: skipped); after FOLLOW paused "
+             "for a boll, plus what the rover rolled while stopping");
     v.number("cluster_window", cluster_window, 0.0, 0.2, "m",
              "candidates within this along x of the nearest share one stop (creep to their middle)");
     v.number("creep_overhead", creep_overhead, 0.0, 30.0, "s",
