@@ -19,10 +19,11 @@ max_attempts: 2                            # a boll failed this often is never c
 # --- rover: follow until a boll is near, pause, creep the residual (forward or back)
 approach_distance: 0.3                     # while following, pause once a candidate is this close ahead, then creep the rest [m] default 0.3, range [0, 5]
 max_creep: 0.5                             # while standing, creep to a candidate up to this far ahead (else follow) [m] default 0.5, range [0, 5]
-max_creep_back: 0.5                        # creep back to a candidate up to this far behind (farther: skipped); after FOLLOW paused for a boll, plus what the rover rolled while stopping [m] default 0.3, range [0, 2]
+max_creep_back: 0.5                        # creep back to a candidate up to this far behind (farther: skipped) [m] default 0.3, range [0, 2]
 cluster_window: 0.02                       # candidates within this along x of the nearest share one stop (creep to their middle) [m] default 0.01, range [0, 0.2]
 creep_overhead: 0.5                        # what a creep costs beyond distance / creep_speed (start, settle, fresh frame), to choose the next boll by time: arm travel, or the creep when longer [s] default 0.5, range [0, 30]
 sweep_order: true                          # when no boll is level, creep to the rearmost candidate first (a sweep along the row: none is left behind once the rover moves on); false: the nearest by time default false, one of true | false
+stop_roll_allowance: false                 # after FOLLOW paused for a boll, max_creep_back is widened by what the rover rolled while stopping, until the next creep or follow (a boll found as the nozzle passed it is not skipped as behind); off: over five seeds it reached more bolls (MRR reachable 88.6 % against 86.7 %) but picked no more (259 against 260) and took 5 % longer per boll, see docs/harvest.md default false, one of true | false
 creep_speed: 0.15                          # CREEP speed limit; 0 = navigation default [m/s] default 0.15, range [0, 1]
 follow_speed: 0.3                          # FOLLOW / RESUME speed limit while harvesting; 0 = navigation default [m/s] default 0.3, range [0, 3]
 # --- manipulator moves and the standoff that clears the row

@@ -55,7 +55,9 @@ class LookState : public HState {
     const bool pending = c.memory.verificationPending();
     // How far back a boll may be: max_creep_back, plus what the rover rolled after FOLLOW paused
     // (a boll that became a candidate as the nozzle passed it is not lost to the stopping distance).
-    const double rolled = std::isfinite(c.pause_progress) ? std::max(0.0, c.progress() - c.pause_progress) : 0.0;
+    const double rolled = p.stop_roll_allowance && std::isfinite(c.pause_progress)
+                              ? std::max(0.0, c.progress() - c.pause_progress)
+                              : 0.0;
     const double max_back = p.max_creep_back + rolled;
     const double room_ahead = c.in.nav.path_length > 0.0 ? c.in.nav.path_length - c.progress()
                                                          : std::numeric_limits<double>::infinity();

@@ -342,19 +342,23 @@ TEST(TaskHarvest, BadInputIsRejectedWithoutCrashing) {
 TEST(TaskHarvest, ABollFoundWhilePassingIsNotLostToTheStoppingDistance) {
   // A boll seen only from straight above (the camera sees 0.1 m each way) becomes a candidate
   // as the nozzle passes it; the rover then rolls 0.45 m while it stops (0.3 m/s at 0.1 m/s^2),
-  // beyond max_creep_back 0.3. The roll since the pause was not the task's choice: it creeps
-  // back for the boll instead of skipping it as "behind".
-  FakeWorldParams wp;
-  wp.view = 0.1;
-  wp.rover_decel = 0.1;
-  HarvestParams p;
-  p.max_creep_back = 0.3;
-  Loop l(p, wp);
-  l.world.bolls = {boll(1, 1.0, 0.30, 0.60)};
-  l.startHarvest();
-  ASSERT_TRUE(l.runUntil([&] { return pickedAll(l, 1); }, 40.0));
-  bool back = false;
-  for (const auto& r : l.world.nav_log) back |= r.command == NavigationRequest::kCreep && r.creep_distance < -0.3;
-  EXPECT_TRUE(back) << "a creep back farther than max_creep_back";
-  EXPECT_EQ(l.count(HarvestEvent::kBollSkipped), 0);
+  // beyond max_creep_back 0.3. With stop_roll_allowance the roll, not the task's choice, widens
+  // max_creep_back: it creeps back for the boll; without, the boll is skipped as behind.
+  for (const bool allowance : {true, false}) {
+    FakeWorldParams wp;
+    wp.view = 0.1;
+    wp.rover_decel = 0.1;
+    HarvestParams p;
+    p.max_creep_back = 0.3;
+    p.stop_roll_allowance = allowance;
+    Loop l(p, wp);
+    l.world.bolls = {boll(1, 1.0, 0.30, 0.60)};
+    l.startHarvest();
+    const bool picked = l.runUntil([&] { return pickedAll(l, 1); }, 40.0);
+    EXPECT_EQ(picked, allowance);
+    bool back = false;
+    for (const auto& r : l.world.nav_log) back |= r.command == NavigationRequest::kCreep && r.creep_distance < -0.3;
+    EXPECT_EQ(back, allowance) << "a creep back farther than max_creep_back";
+    EXPECT_EQ(l.count(HarvestEvent::kBollSkipped), allowance ? 0 : 1);
+  }
 }

@@ -48,6 +48,7 @@ struct HarvestParams {
   double creep_speed = 0.15;          ///< CREEP speed limit [m/s] (0 = navigation default)
   double creep_overhead = 0.5;        ///< a creep's cost beyond distance / creep_speed (choice of the next boll) [s]
   bool sweep_order = false;           ///< creep to the rearmost candidate first (none is left behind)
+  bool stop_roll_allowance = false;   ///< after FOLLOW paused for a boll, widen max_creep_back by the roll
   double follow_speed = 0.30;         ///< FOLLOW / RESUME speed limit [m/s] (0 = default)
   // Manipulator
   double manipulator_speed = 1.5;     ///< MOVE_TO speed limit [m/s]
@@ -118,8 +119,7 @@ struct HarvestParams {
     v.number("max_creep", max_creep, 0.0, 5.0, "m",
              "while standing, creep to a candidate up to this far ahead (else follow)");
     v.number("max_creep_back", max_creep_back, 0.0, 2.0, "m",
-             "creep back to a candidate up to this far behind (farther: skipped); after FOLLOW paused "
-             "for a boll, plus what the rover rolled while stopping");
+             "creep back to a candidate up to this far behind (farther: skipped)");
     v.number("cluster_window", cluster_window, 0.0, 0.2, "m",
              "candidates within this along x of the nearest share one stop (creep to their middle)");
     v.number("creep_overhead", creep_overhead, 0.0, 30.0, "s",
@@ -128,6 +128,10 @@ struct HarvestParams {
     v.flag("sweep_order", sweep_order,
            "when no boll is level, creep to the rearmost candidate first (a sweep along the row: none is left "
            "behind once the rover moves on); false: the nearest by time");
+    v.flag("stop_roll_allowance", stop_roll_allowance,
+           "after FOLLOW paused for a boll, max_creep_back is widened by what the rover rolled while "
+           "stopping, until the next creep or follow (a boll found as the nozzle passed it is not skipped "
+           "as behind)");
     v.number("creep_speed", creep_speed, 0.0, 1.0, "m/s", "CREEP speed limit; 0 = navigation default");
     v.number("follow_speed", follow_speed, 0.0, 3.0, "m/s",
              "FOLLOW / RESUME speed limit while harvesting; 0 = navigation default");
