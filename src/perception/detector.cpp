@@ -2,6 +2,7 @@
 #include "cotton_rover/perception/detector.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
@@ -173,11 +174,20 @@ Detector::Detector(const DetectorParams& params) : params_(params), impl_(new Im
 Detector::~Detector() = default;
 
 std::string Detector::passesDescription() const {
-  if (passes_.size() == 1) return "1 pass";
-  std::string text = std::to_string(passes_.size()) + " passes fused:";
-  for (size_t i = 0; i < passes_.size(); ++i)
-    text += (i ? ", " : " ") + std::to_string(passes_[i].input.width) + "x" +
-            std::to_string(passes_[i].input.height) + (passes_[i].mirrored ? " mirrored" : "");
+  std::string text;
+  if (passes_.size() == 1) {
+    text = "1 pass";
+  } else {
+    text = std::to_string(passes_.size()) + " passes fused:";
+    for (size_t i = 0; i < passes_.size(); ++i)
+      text += (i ? ", " : " ") + std::to_string(passes_[i].input.width) + "x" +
+              std::to_string(passes_[i].input.height) + (passes_[i].mirrored ? " mirrored" : "");
+  }
+  if (params_.box_voting_iou > 0.0) {
+    char buf[48];
+    std::snprintf(buf, sizeof buf, ", box voting at IoU %.2f", params_.box_voting_iou);
+    text += buf;
+  }
   return text;
 }
 

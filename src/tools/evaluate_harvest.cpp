@@ -212,11 +212,14 @@ int main(int argc, char** argv) {
 
   if (seeds < 1 || seeds > 1000) return usage("--seeds must be 1..1000");
   std::printf("evaluate harvest: conditions: %s, seeds %d..%d, lock-step; pose for steering and tracking: the "
-              "simulator's true pose%s; detector: %s (confidence %.2f, NMS %.2f)\n",
+              "simulator's true pose%s; detector: %s (confidence %.2f, NMS %.2f, box voting %s)\n",
               scenario.c_str(), world.seed, world.seed + seeds - 1,
               opt.pose_noise > 0.0 ? (" + Gaussian noise " + std::to_string(opt.pose_noise) + " m").c_str() : "",
               opt.truth_detections ? "none (the renderer's truth boxes)" : det.perception.detector.model_weights.c_str(),
-              det.perception.detector.confidence_threshold, det.perception.detector.nms_threshold);
+              det.perception.detector.confidence_threshold, det.perception.detector.nms_threshold,
+              det.perception.detector.box_voting_iou > 0.0
+                  ? ("at IoU " + std::to_string(det.perception.detector.box_voting_iou).substr(0, 4)).c_str()
+                  : "off");
   if (!sets.empty()) {
     std::printf("evaluate harvest: overrides:");
     for (const auto& s : sets) std::printf(" %s", s.c_str());

@@ -235,6 +235,10 @@ TEST(Detector, MirroredPassFindsTheSameBollInTheFramesPixels) {
   Detector two_sizes(p);
   ASSERT_EQ(two_sizes.passes().size(), 4u);
   EXPECT_EQ(two_sizes.passes()[2].input, cv::Size(128, 64));
+  EXPECT_EQ(two_sizes.passesDescription(), "4 passes fused: 64x32, 64x32 mirrored, 128x64, 128x64 mirrored");
+  p.box_voting_iou = 0.5;  // the tools print the conditions of every figure: voting among them
+  EXPECT_EQ(Detector(p).passesDescription(),
+            "4 passes fused: 64x32, 64x32 mirrored, 128x64, 128x64 mirrored, box voting at IoU 0.50");
   p.extra_input_widths = {100};
   EXPECT_EQ(p.validate().size(), 1u);
 }

@@ -118,7 +118,8 @@ class Detector {
     bool mirrored = false;
   };
   const std::vector<Pass>& passes() const { return passes_; }
-  /// "1 pass", or "4 passes fused: 896x896, 896x896 mirrored, 608x608, 608x608 mirrored".
+  /// "1 pass", or "4 passes fused: 896x896, 896x896 mirrored, 608x608, 608x608 mirrored", then
+  /// ", box voting at IoU 0.50" when box_voting_iou is set.
   std::string passesDescription() const;
   const std::vector<std::string>& classNames() const { return class_names_; }
   /// Name of a class id ("class_<id>" when unknown).
