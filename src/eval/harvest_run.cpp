@@ -125,6 +125,7 @@ ReachCauses reachCauses(const sim::Field& field, const std::vector<sim::BollStat
     UnreachedBoll u;
     u.id = f.id;
     u.arm = envelopePosition(field, 0, f.position, reach);
+    u.skip_reason = skip;
     if (!f.reachable) ++c.outside_workspace, u.cause = "outside the workspace";
     else if (ids.empty()) ++c.never_detected, u.cause = "never tracked";
     else if (any(attempted)) ++c.attempted_missed, u.cause = "picked at, not engaged";
@@ -215,7 +216,8 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
   std::map<uint32_t, std::set<uint32_t>> tracks_at;  // boll id -> track ids
   std::set<uint32_t> attempted_ids;
   std::map<uint32_t, std::string> skip_reason;               // track id -> last skip message
-  std::map<uint32_t, double> nearest_track;                  // boll id -> closest track [m]
+  std::vector<double> nearest_track(world.field().bolls().size(),  // per boll: closest track [m]
+                                    std::numeric_limits<double>::infinity());
   std::map<uint32_t, std::pair<int, double>> labelled;       // boll id -> (frames, max visible)
 
   std::mt19937_64 rng(opt.noise_seed);
@@ -298,8 +300,7 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
           if (start_states[i] != sim::BollState::kOpen) continue;
           const double d = (bolls[i].position - b.position_odom).norm();
           if (d <= match) tracks_at[bolls[i].id].insert(b.track_id);
-          auto it = nearest_track.emplace(bolls[i].id, d).first;
-          it->second = std::min(it->second, d);
+          nearest_track[i] = std::min(nearest_track[i], d);
         }
         task::BollTarget target;
         target.id = b.track_id;
@@ -418,13 +419,12 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
                                harvest_params.max_attempts, t - t0, max_along);
       r.reach_causes = reachCauses(world.field(), start_states, reach, tracks_at, attempted_ids, skip_reason,
                                    r.reach_causes.match_radius);
+      std::map<uint32_t, size_t> index_of;  // boll id -> index in the field's bolls
+      for (size_t i = 0; i < world.field().bolls().size(); ++i) index_of[world.field().bolls()[i].id] = i;
       for (UnreachedBoll& u : r.reach_causes.bolls) {
-        if (const auto it = nearest_track.find(u.id); it != nearest_track.end()) u.nearest_track = it->second;
+        if (const auto it = index_of.find(u.id); it != index_of.end()) u.nearest_track = nearest_track[it->second];
         if (const auto it = labelled.find(u.id); it != labelled.end())
           std::tie(u.frames_labelled, u.max_visible) = it->second;
-        if (const auto it = tracks_at.find(u.id); it != tracks_at.end())
-          for (uint32_t track : it->second)
-            if (const auto sk = skip_reason.find(track); sk != skip_reason.end()) u.skip_reason = sk->second;
       }
       break;
     }

@@ -27,6 +27,19 @@ struct Columns {
     }
   }
 };
+
+// The confidence-weighted mean of boxes (their corners), as box voting and pass fusion take it.
+struct WeightedBox {
+  double sum = 0.0, x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0;
+  void add(const cv::Rect2d& b, double w) {
+    sum += w;
+    x0 += w * b.x;
+    y0 += w * b.y;
+    x1 += w * (b.x + b.width);
+    y1 += w * (b.y + b.height);
+  }
+  cv::Rect2d mean() const { return cv::Rect2d(x0 / sum, y0 / sum, (x1 - x0) / sum, (y1 - y0) / sum); }
+};
 }  // namespace
 
 double iou(const cv::Rect2d& a, const cv::Rect2d& b) {
@@ -76,17 +89,11 @@ std::vector<Detection> voteBoxes(const std::vector<Detection>& kept, const std::
                                  double vote_iou) {
   std::vector<Detection> out = kept;
   for (auto& k : out) {
-    double sum = 0.0, x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0;
-    for (const auto& c : candidates) {
-      if (c.class_id != k.class_id || !(c.confidence > 0.0f) || iou(c.box, k.box) < vote_iou) continue;
-      const double w = c.confidence;
-      sum += w;
-      x0 += w * c.box.x;
-      y0 += w * c.box.y;
-      x1 += w * (c.box.x + c.box.width);
-      y1 += w * (c.box.y + c.box.height);
-    }
-    if (sum > 0.0) k.box = cv::Rect2d(x0 / sum, y0 / sum, (x1 - x0) / sum, (y1 - y0) / sum);
+    WeightedBox voted;
+    for (const auto& c : candidates)
+      if (c.class_id == k.class_id && c.confidence > 0.0f && iou(c.box, k.box) >= vote_iou)
+        voted.add(c.box, c.confidence);
+    if (voted.sum > 0.0) k.box = voted.mean();
   }
   return out;
 }
@@ -108,26 +115,18 @@ std::vector<Detection> fusePasses(const std::vector<std::vector<Detection>>& pas
   const double n = static_cast<double>(passes.size());
   std::vector<Detection> fused;
   for (const int k : nmsIndices(boxes, scores, classes, nms_iou)) {
-    double sum = 0.0, x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0;
+    WeightedBox object;
     for (size_t p = 0; p < passes.size(); ++p) {
       int best = -1;
       for (size_t j = 0; j < all.size(); ++j)
         if (pass_of[j] == p && classes[j] == classes[k] && iou(boxes[j], boxes[k]) >= match_iou &&
             (best < 0 || scores[j] > scores[best]))
           best = static_cast<int>(j);
-      if (best < 0) continue;
-      const double w = scores[best];
-      const cv::Rect2d& b = boxes[best];
-      sum += w;
-      x0 += w * b.x;
-      y0 += w * b.y;
-      x1 += w * (b.x + b.width);
-      y1 += w * (b.y + b.height);
+      if (best >= 0) object.add(boxes[best], scores[best]);
     }
-    const double score = sum / n;
-    if (!(sum > 0.0) || score < confidence_threshold) continue;
-    fused.push_back({cv::Rect2d(x0 / sum, y0 / sum, (x1 - x0) / sum, (y1 - y0) / sum),
-                     static_cast<float>(std::min(1.0, score)), classes[k]});
+    const double score = object.sum / n;
+    if (!(object.sum > 0.0) || score < confidence_threshold) continue;
+    fused.push_back({object.mean(), static_cast<float>(std::min(1.0, score)), classes[k]});
   }
   return nms(fused, nms_iou);
 }

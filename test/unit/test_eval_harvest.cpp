@@ -86,6 +86,7 @@ TEST(EvalHarvest, ReachCausesClassifyEveryUnreachedBoll) {
     for (const auto& u : c2.bolls)
       if (u.id == field.bolls()[inside[4]].id) {
         EXPECT_EQ(u.cause, expected) << text;
+        EXPECT_EQ(u.skip_reason, text);
       }
   }
   for (const auto& u : c.bolls) {

@@ -99,7 +99,7 @@ struct ReachCauses {
   int skipped_out_of_reach = 0;    ///< the machine judged a track of it out of the arm's reach
   int detected_not_attempted = 0;  ///< tracked, but never picked at (lost, too few sightings, path end)
   double match_radius = 0.05;      ///< a track this close to a boll (3-D, map) is of that boll [m]
-  std::vector<UnreachedBoll> bolls;  ///< each of them (runHarvest fills the sightings in)
+  std::vector<UnreachedBoll> bolls;  ///< each of them (runHarvest fills in the nearest track and frames)
 };
 
 struct HarvestRunResult {
