@@ -203,6 +203,7 @@ add_library(${PROJECT_NAME}_task
   src/task/harvest.cpp
   src/task/harvest_machine.cpp
   src/task/harvest_states.cpp
+  src/task/harvest_crawl.cpp
   src/task/manipulator_commander.cpp
 )
 target_link_libraries(${PROJECT_NAME}_task ${PROJECT_NAME}_common)

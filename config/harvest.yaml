@@ -26,6 +26,19 @@ sweep_order: true                          # when no boll is level, creep to the
 stop_roll_allowance: false                 # after FOLLOW paused for a boll, max_creep_back is widened by what the rover rolled while stopping, until the next creep or follow (a boll found as the nozzle passed it is not skipped as behind); off: over five seeds it reached more bolls (MRR reachable 88.6 % against 86.7 %) but picked no more (259 against 260) and took 5 % longer per boll, see docs/harvest.md default false, one of true | false
 creep_speed: 0.15                          # CREEP speed limit; 0 = navigation default [m/s] default 0.15, range [0, 1]
 follow_speed: 0.3                          # FOLLOW / RESUME speed limit while harvesting; 0 = navigation default [m/s] default 0.3, range [0, 3]
+# --- crawl (mode crawl): pick while the rover moves; stop and creep back only for a boll the crawl missed
+mode: stop                                 # stop: the rover stops and creeps level with every boll (the paper's Algorithm 1); crawl: it keeps moving at a speed set from the bolls ahead and the arm picks them as they pass the nozzle (stop and creep back only for a boll the crawl missed) default stop, one of stop | crawl
+crawl_lookahead: 0.6                       # crawl: bolls this far ahead of the nozzle are planned (speed, arm order); none: follow [m] default 0.6, range [0.05, 5]
+crawl_dwell_speed: 0.05                    # crawl: rover speed while the nozzle extends onto a boll and dwells (the boll must stay within the nozzle's capture for the dwell) [m/s] default 0.05, range [0.005, 0.3]
+crawl_min_speed: 0.03                      # crawl: a planned speed below this stops the rover (PAUSE) until the arm is ready [m/s] default 0.03, range [0, 0.3]
+crawl_approach_time: 1.5                   # crawl: approach speed = crawl_dwell_speed + distance to the extension point / this [s] default 1.5, range [0.1, 10]
+crawl_stop_lag: 0.5                        # crawl: the rover still covers its speed x this while slowing (drive time constant); the approach counts it as covered [s] default 0.5, range [0, 5]
+crawl_engage_lead: 0.015                   # crawl: the nozzle should reach a boll while it is still this far ahead of the nozzle plane [m] default 0.015, range [0, 0.1]
+crawl_latency: 0.1                         # crawl: delay from an arm command to motion, plus the status period (times the extension) [s] default 0.1, range [0, 1]
+crawl_cluster: 0.02                        # crawl: among the bolls within this along x of the frontmost, the arm takes the quickest to reach first [m] default 0.02, range [0, 0.5]
+crawl_fallback_behind: 0.1                 # crawl: a candidate the crawl passed, this far behind the nozzle: stop and creep back to it (stop-and-creep fallback, up to max_creep_back) [m] default 0.1, range [0, 2]
+crawl_retry_in_place: true                 # crawl: a boll not in the hose after its dwell is tried again at once, the rover standing, while it is still at the nozzle (up to max_attempts); false: the verification and the fallback decide default true, one of true | false
+crawl_hose_wait: 0.25                      # crawl: after the dwell, wait at most this for the hose count before trying again (transit time plus the status period) [s] default 0.25, range [0, 2]
 # --- manipulator moves and the standoff that clears the row
 manipulator_speed: 1.5                     # MOVE_TO belt speed limit (paper: 1.5) [m/s] default 1.5, range [0.05, 1.5]
 manipulator_acceleration: 3.0              # belt acceleration assumed for move-time estimates (nearest-first order) [m/s^2] default 3.0, range [0.1, 20]

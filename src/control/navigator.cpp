@@ -70,7 +70,10 @@ bool Navigator::pause() {
 }
 
 bool Navigator::resume(double max_speed) {
-  if (state_ == NavState::kFollowing) return true;
+  if (state_ == NavState::kFollowing) {  // already following: a new speed limit (crawling)
+    if (max_speed > 0.0 && std::isfinite(max_speed)) max_speed_ = max_speed;
+    return true;
+  }
   if (!pursuit_.path() || (state_ != NavState::kPaused && state_ != NavState::kCreepDone &&
                            state_ != NavState::kFault)) {
     message_ = std::string("resume refused in ") + navStateName(state_);

@@ -257,7 +257,11 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
       manip = s;
       have_manip = true;
     }
-    r.pick_events += static_cast<int>(world.drainPickEvents().size());
+    {
+      std::vector<sim::PickEvent> picks = world.drainPickEvents();
+      r.pick_events += static_cast<int>(picks.size());
+      if (opt.keep_log) r.sim_picks.insert(r.sim_picks.end(), picks.begin(), picks.end());
+    }
 
     // Perception on every new frame, with the (optionally noisy) pose of the rover at capture.
     const std::vector<sim::StereoFrame> frames = world.drainCameraFrames();

@@ -48,6 +48,9 @@ std::vector<std::string> HarvestParams::validate() const {
   if (approach_distance > max_creep)
     errors.push_back("approach_distance = " + std::to_string(approach_distance) +
                      " must not exceed max_creep = " + std::to_string(max_creep));
+  if (crawl_min_speed > crawl_dwell_speed)
+    errors.push_back("crawl_min_speed = " + std::to_string(crawl_min_speed) +
+                     " must not exceed crawl_dwell_speed = " + std::to_string(crawl_dwell_speed));
   if (pick_timeout <= dwell_time)
     errors.push_back("pick_timeout = " + std::to_string(pick_timeout) + " must exceed dwell_time");
   return errors;
@@ -268,7 +271,10 @@ HarvestOutputs HarvestMachine::update(const HarvestInputs& inputs) {
     const FrameUpdate u = c.memory.addFrame(inputs.bolls, inputs.bolls_stamp);
     for (uint32_t id : u.detected) {
       ++c.detected;
-      c.event(HarvestEvent::kBollDetected, id, "boll " + std::to_string(id) + " detected");
+      const BollRecord* r = c.memory.find(id);
+      c.event(HarvestEvent::kBollDetected, id,
+              r ? "boll " + std::to_string(id) + " detected: " + bollText(targetOf(*r), c.memory.relativeX(*r))
+                : "boll " + std::to_string(id) + " detected");
     }
     for (uint32_t id : u.confirmed) {
       if (c.params.hose_sensor) continue;  // counted when it passed the hose

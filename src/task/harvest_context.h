@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <limits>
 #include <optional>
@@ -196,6 +197,84 @@ struct HarvestContext {
     return false;
   }
 };
+
+/// Metres with three decimals, for event texts.
+inline std::string mm(double metres) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.3f", metres);
+  return buf;
+}
+
+inline PickTarget targetOf(const BollRecord& r) { return {r.id, r.along, r.horizontal, r.vertical}; }
+
+inline std::string bollText(const PickTarget& t, double x) {
+  return "boll " + std::to_string(t.id) + " (x " + mm(x) + ", h " + mm(t.horizontal) + ", v " +
+         mm(t.vertical) + " m)";
+}
+
+/// Arm moves through waypoints, each issued once the arm is idle (a MOVE_TO only follows a
+/// finished move); after a pause the current waypoint is issued again.
+class Waypoints {
+ public:
+  void set(std::vector<std::pair<double, double>> points) {
+    points_ = std::move(points);
+    next_ = 0;
+    issued_ = false;
+  }
+  /// Drive the moves; true once the last waypoint has arrived.
+  bool tick(HarvestContext& c) {
+    if (issued_ && c.moveDone()) {
+      issued_ = false;
+      ++next_;
+    }
+    if (!issued_ && next_ < points_.size() && c.armIdle()) {
+      c.moveTo(points_[next_].first, points_[next_].second);
+      issued_ = true;
+    }
+    return next_ >= points_.size() && c.armIdle();
+  }
+  void interrupted() { issued_ = false; }  // the pause stopped the arm: issue again
+  /// Estimated time until the last waypoint arrives, from where the arm is [s].
+  double remainingTime(const HarvestContext& c) const {
+    double h = c.in.manip.horizontal, v = c.in.manip.vertical, t = 0.0;
+    for (size_t k = next_; k < points_.size(); ++k) {
+      t += std::max(c.axisTime(points_[k].first - h), c.axisTime(points_[k].second - v));
+      h = points_[k].first;
+      v = points_[k].second;
+    }
+    return t;
+  }
+  /// The last waypoint has been issued (it may still be moving).
+  bool lastIssued() const { return next_ >= points_.size() || (issued_ && next_ + 1 == points_.size()); }
+
+ private:
+  std::vector<std::pair<double, double>> points_;
+  size_t next_ = 0;
+  bool issued_ = false;
+};
+
+/// A path from the arm's position to (h, v) that never goes deeper than `h` where it changes
+/// height: retract first if the arm is deeper.
+inline std::vector<std::pair<double, double>> safePath(const HarvestContext& c, double h, double v) {
+  std::vector<std::pair<double, double>> pts;
+  if (c.planH() > h + c.params.position_tolerance) pts.emplace_back(h, c.planV());
+  pts.emplace_back(h, v);
+  return pts;
+}
+
+/// The bookkeeping of a pick attempt on c.target, shared by PICK and CRAWL: it begins (event,
+/// the attempt's hose window), the nozzle engages the boll (attempted, the boll's attempt
+/// count), the nozzle is off the boll (verification starts, the hose window closes after
+/// hose_grace).  harvest_states.cpp.
+void beginPick(HarvestContext& c);
+void engagePick(HarvestContext& c);
+/// `verify` false: the nozzle never engaged (a crawl that missed its boll): the hose window
+/// closes, nothing is verified.
+void endPick(HarvestContext& c, bool verify = true);
+
+/// CRAWL (mode crawl): pick the bolls as they pass the nozzle while the rover moves;
+/// harvest_crawl.cpp.
+std::unique_ptr<State<HarvestContext>> makeCrawlState(const HarvestParams& params);
 
 /// The nested HARVEST machine (LOOK, FOLLOW, CREEP, MOVE_VERTICAL, PICK); harvest_states.cpp.
 std::unique_ptr<StateMachine<HarvestContext>> buildHarvest(const HarvestParams& params);

@@ -18,18 +18,7 @@ using HState = State<HarvestContext>;
 using Opt = std::optional<Outcome>;
 using Nav = NavigationRequest;
 
-std::string mm(double metres) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.3f", metres);
-  return buf;
-}
 
-std::string bollText(const PickTarget& t, double x) {
-  return "boll " + std::to_string(t.id) + " (x " + mm(x) + ", h " + mm(t.horizontal) + ", v " +
-         mm(t.vertical) + " m)";
-}
-
-PickTarget targetOf(const BollRecord& r) { return {r.id, r.along, r.horizontal, r.vertical}; }
 
 // ---------------------------------------------------------------- HARVEST
 
@@ -39,7 +28,7 @@ PickTarget targetOf(const BollRecord& r) { return {r.id, r.along, r.horizontal, 
 class LookState : public HState {
  public:
   explicit LookState(const HarvestParams& p)
-      : HState("LOOK", {"no_boll", "ahead", "behind", "above", "below", "level", "finished"},
+      : HState("LOOK", {"no_boll", "ahead", "behind", "above", "below", "level", "finished", "crawl"},
                p.frame_timeout) {}
   Opt tick(HarvestContext& c, double) override {
     const HarvestParams& p = c.params;
@@ -98,8 +87,9 @@ class LookState : public HState {
       if (!level && (x > p.max_creep || !can_creep)) continue;  // follow to it
       const double arm = std::max(c.axisTime(r->horizontal - arm_h), c.axisTime(r->vertical - arm_v));
       double cost = level ? arm : std::max(arm, p.creep_overhead + std::fabs(x) / creep_speed);
-      // A sweep: every level boll first, then the rearmost, so moving on abandons none.
-      if (!level && p.sweep_order) cost = 1e3 + x;
+      // A sweep: every level boll first, then the rearmost, so moving on abandons none (always
+      // when crawling: LOOK is the crawl's fallback for the bolls it left behind).
+      if (!level && (p.sweep_order || p.mode == "crawl")) cost = 1e3 + x;
       if (!best || cost < best_cost) {
         best = r;
         best_cost = cost;
@@ -121,6 +111,9 @@ class LookState : public HState {
       if (std::fabs(dv) <= p.vertical_tolerance) return Outcome("level", what + " level and in reach");
       return dv > 0.0 ? Outcome("above", what + " above the nozzle") : Outcome("below", what + " below the nozzle");
     }
+    // Crawling: a boll ahead is picked as it passes, the rover moving (CRAWL).
+    if (x0 > 0.0 && p.mode == "crawl")
+      return Outcome("crawl", bollText(*c.target, x0) + " ahead: crawl to it");
     // Creep to it, or to the middle of it and the candidates within cluster_window beyond it
     // (ahead of it in a sweep: the rearmost boll has none behind it).
     const bool forward = x0 > 0.0 || p.sweep_order;
@@ -140,7 +133,7 @@ class LookState : public HState {
 /// approach_distance, then PAUSE and wait for the rover to stand.
 class FollowState : public HState {
  public:
-  FollowState() : HState("FOLLOW", {"candidate", "finished", "fault"}) {}
+  FollowState() : HState("FOLLOW", {"candidate", "crawl", "finished", "fault"}) {}
   void onEnter(HarvestContext& c, double) override {
     phase_ = kStart;
     c.setTools(false, false);
@@ -164,6 +157,8 @@ class FollowState : public HState {
     switch (phase_) {
       case kStart:
         if (ns == NavState::kFollowing) {
+          // After a crawl the speed cap is the crawl's: back to follow_speed.
+          if (p.mode == "crawl") c.sendNav(Nav::kResume, 0.0, p.follow_speed > 0.0 ? p.follow_speed : 0.3);
           phase_ = kFollowing;
         } else if (ns == NavState::kPaused || ns == NavState::kCreepDone) {
           c.sendNav(Nav::kResume, 0.0, p.follow_speed);
@@ -185,6 +180,8 @@ class FollowState : public HState {
         }
         for (const auto* r : c.memory.candidates()) {
           const double x = c.memory.relativeX(*r);
+          if (p.mode == "crawl" && x >= -p.max_creep_back && x <= p.crawl_lookahead)
+            return Outcome("crawl", "boll " + std::to_string(r->id) + " " + mm(x) + " m ahead: crawl");
           if (x >= -p.max_creep_back && x <= p.approach_distance) {
             c.sendNav(Nav::kPause);
             c.pause_progress = c.progress();
@@ -216,46 +213,6 @@ class FollowState : public HState {
   bool park_ = false;
   std::string reason_;
 };
-
-/// Arm moves through waypoints, each issued once the arm is idle (a MOVE_TO only follows a
-/// finished move); after a pause the current waypoint is issued again.
-class Waypoints {
- public:
-  void set(std::vector<std::pair<double, double>> points) {
-    points_ = std::move(points);
-    next_ = 0;
-    issued_ = false;
-  }
-  /// Drive the moves; true once the last waypoint has arrived.
-  bool tick(HarvestContext& c) {
-    if (issued_ && c.moveDone()) {
-      issued_ = false;
-      ++next_;
-    }
-    if (!issued_ && next_ < points_.size() && c.armIdle()) {
-      c.moveTo(points_[next_].first, points_[next_].second);
-      issued_ = true;
-    }
-    return next_ >= points_.size() && c.armIdle();
-  }
-  void interrupted() { issued_ = false; }  // the pause stopped the arm: issue again
-  /// The last waypoint has been issued (it may still be moving).
-  bool lastIssued() const { return next_ >= points_.size() || (issued_ && next_ + 1 == points_.size()); }
-
- private:
-  std::vector<std::pair<double, double>> points_;
-  size_t next_ = 0;
-  bool issued_ = false;
-};
-
-/// A path from the arm's position to (h, v) that never goes deeper than `h` where it changes
-/// height: retract first if the arm is deeper.
-std::vector<std::pair<double, double>> safePath(const HarvestContext& c, double h, double v) {
-  std::vector<std::pair<double, double>> pts;
-  if (c.planH() > h + c.params.position_tolerance) pts.emplace_back(h, c.planV());
-  pts.emplace_back(h, v);
-  return pts;
-}
 
 /// CREEP: move the rover by the residual along the path (+ forward, - back).  The nozzle first
 /// retracts to a depth that clears every boll near the swept box (along x and height); with
@@ -396,12 +353,7 @@ class ExtendState : public ArmMoveState {
  public:
   explicit ExtendState(const HarvestParams& p) : ArmMoveState("EXTEND", {"reached"}, p.move_timeout) {}
   void onEnter(HarvestContext& c, double now) override {
-    if (c.target) {
-      c.event(HarvestEvent::kPickStarted, c.target->id,
-              "pick started: " + bollText(*c.target, c.target->along - c.progress()));
-      c.memory.beginAttempt(c.target->id);
-      c.hose_windows.push_back({c.target->id, std::numeric_limits<double>::infinity(), false});
-    }
+    beginPick(c);
     ArmMoveState::onEnter(c, now);
   }
   Opt tick(HarvestContext& c, double) override {
@@ -430,10 +382,7 @@ class DwellState : public HState {
   DwellState() : HState("DWELL", {"done"}) {}
   void onEnter(HarvestContext& c, double now) override {
     since_ = now;
-    if (!c.target) return;
-    BollRecord* r = c.memory.find(c.target->id);
-    if (r && r->attempts == 0) ++c.attempted;
-    c.memory.countAttempt(c.target->id);
+    engagePick(c);
   }
   Opt tick(HarvestContext& c, double now) override {
     const HarvestParams& p = c.params;
@@ -486,12 +435,7 @@ class RetractState : public ArmMoveState {
 class VerifyState : public HState {
  public:
   VerifyState() : HState("VERIFY", {"picked", "failed", "pending"}) {}
-  void onEnter(HarvestContext& c, double now) override {
-    if (!c.target) return;
-    c.memory.startVerification(c.target->id, now + c.params.verify_delay);
-    for (auto& w : c.hose_windows)
-      if (w.id == c.target->id && w.until == std::numeric_limits<double>::infinity()) w.until = now + c.params.hose_grace;
-  }
+  void onEnter(HarvestContext& c, double) override { endPick(c); }
   Opt tick(HarvestContext& c, double) override {
     if (!c.target) return Outcome("failed", "no target");
     if (c.params.verify_in_background) return Outcome("pending", "verifying in the background");
@@ -521,6 +465,29 @@ std::unique_ptr<StateMachine<HarvestContext>> buildPick(const HarvestParams& p) 
 
 }  // namespace
 
+void beginPick(HarvestContext& c) {
+  if (!c.target) return;
+  c.event(HarvestEvent::kPickStarted, c.target->id,
+          "pick started: " + bollText(*c.target, c.target->along - c.progress()));
+  c.memory.beginAttempt(c.target->id);
+  c.hose_windows.push_back({c.target->id, std::numeric_limits<double>::infinity(), false});
+}
+
+void engagePick(HarvestContext& c) {
+  if (!c.target) return;
+  BollRecord* r = c.memory.find(c.target->id);
+  if (r && r->attempts == 0) ++c.attempted;
+  c.memory.countAttempt(c.target->id);
+}
+
+void endPick(HarvestContext& c, bool verify) {
+  if (!c.target) return;
+  if (verify) c.memory.startVerification(c.target->id, c.now + c.params.verify_delay);
+  for (auto& w : c.hose_windows)
+    if (w.id == c.target->id && w.until == std::numeric_limits<double>::infinity())
+      w.until = c.now + c.params.hose_grace;
+}
+
 std::unique_ptr<StateMachine<HarvestContext>> buildHarvest(const HarvestParams& p) {
   StateMachineBuilder<HarvestContext> b("HARVEST");
   b.addState(std::make_unique<LookState>(p), {{"no_boll", "FOLLOW"},
@@ -530,9 +497,12 @@ std::unique_ptr<StateMachine<HarvestContext>> buildHarvest(const HarvestParams& 
                                               {"below", "MOVE_VERTICAL"},
                                               {"level", "PICK"},
                                               {"finished", "finished"},
+                                              {"crawl", "CRAWL"},
                                               {"timeout", "fault"}})
       .addState(std::make_unique<FollowState>(),
-                {{"candidate", "LOOK"}, {"finished", "LOOK"}, {"fault", "fault"}})
+                {{"candidate", "LOOK"}, {"crawl", "CRAWL"}, {"finished", "LOOK"}, {"fault", "fault"}})
+      .addState(makeCrawlState(p),
+                {{"clear", "FOLLOW"}, {"stopped", "LOOK"}, {"finished", "LOOK"}, {"fault", "fault"}})
       .addState(std::make_unique<CreepState>(p), {{"done", "LOOK"}, {"fault", "fault"}, {"timeout", "fault"}})
       .addState(std::make_unique<MoveVerticalState>(p), {{"done", "LOOK"}, {"timeout", "fault"}})
       .addState(buildPick(p), {{"picked", "LOOK"},

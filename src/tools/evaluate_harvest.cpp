@@ -267,10 +267,14 @@ int main(int argc, char** argv) {
       for (const auto& t : r.log)
         std::printf("  %8.3f  %-28s --%s--> %-28s %s\n", t.stamp, t.from.c_str(), t.outcome.c_str(), t.to.c_str(),
                     t.reason.c_str());
-      std::printf("\nevents (but transitions and detections):\n");
+      std::printf("\nevents (but transitions):\n");
       for (const auto& e : r.events)
-        if (e.type != ct::HarvestEvent::kTransition && e.type != ct::HarvestEvent::kBollDetected)
+        if (e.type != ct::HarvestEvent::kTransition)
           std::printf("  %8.3f  %-10s %s\n", e.stamp, ct::eventTypeName(e.type), e.text.c_str());
+      std::printf("\nsimulator's pick attempts (truth: boll index, result, alignment error, probability):\n");
+      for (const auto& pe : r.sim_picks)
+        std::printf("  %8.3f  boll %3u %-8s error %.3f m  p %.2f\n", pe.stamp_ns * 1e-9, pe.boll_id,
+                    pe.success ? "picked" : "failed", pe.alignment_error, pe.probability);
     }
     std::printf("\n%s", ev::formatPickingTable(r.picking).c_str());
     std::printf("%s", ev::formatReachCauses(r.reach_causes, r.picking.present).c_str());

@@ -338,3 +338,29 @@ TEST(Navigator, WaitForDriveHoldsTheTargetUntilTheDriveTookTheLastOne) {
   for (int i = 0; i < 200; ++i) updates += unknown.step().steering_updated ? 1 : 0;
   EXPECT_EQ(updates, 100);
 }
+
+// The harvest crawl: RESUME while following replaces the speed cap, so the rover slows to a
+// crawl and speeds up again without stopping (no pause, no dead band to cross again).
+TEST(Navigator, ResumeWhileFollowingChangesTheSpeedCap) {
+  Harness h;
+  ASSERT_TRUE(h.nav->setPath(paperField(h.params)).empty());
+  ASSERT_TRUE(h.nav->follow(0.3));
+  for (int i = 0; i < 200; ++i) h.step();  // 10 s at the 0.3 m/s cap
+  EXPECT_NEAR(h.plant.speed, 0.3, 0.03);
+  ASSERT_TRUE(h.nav->resume(0.05));
+  EXPECT_EQ(h.nav->state(), cc::NavState::kFollowing);
+  double slowest = 1.0;
+  for (int i = 0; i < 100; ++i) {
+    h.step();
+    slowest = std::min(slowest, h.plant.speed);
+  }
+  EXPECT_NEAR(h.plant.speed, 0.05, 0.015);  // crawling, still moving
+  EXPECT_GT(slowest, 0.02);
+  EXPECT_EQ(h.nav->state(), cc::NavState::kFollowing);
+  ASSERT_TRUE(h.nav->resume(0.0));  // 0 keeps the cap
+  for (int i = 0; i < 40; ++i) h.step();
+  EXPECT_NEAR(h.plant.speed, 0.05, 0.015);
+  ASSERT_TRUE(h.nav->resume(0.3));
+  for (int i = 0; i < 100; ++i) h.step();
+  EXPECT_NEAR(h.plant.speed, 0.3, 0.03);
+}

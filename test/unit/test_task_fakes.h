@@ -192,6 +192,7 @@ class FakeWorld {
         break;
       case NavigationRequest::kResume:
         if (nav == NavState::kPaused || nav == NavState::kCreepDone || nav == NavState::kFault) start(r.max_speed);
+        else if (nav == NavState::kFollowing && r.max_speed > 0.0) nav_max = r.max_speed;  // as the Navigator
         break;
       case NavigationRequest::kPause:
         if (nav == NavState::kFollowing || nav == NavState::kCreeping) nav = NavState::kPaused;

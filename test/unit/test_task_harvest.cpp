@@ -296,6 +296,8 @@ TEST(TaskHarvest, ParametersAreValidatedWithCrossFieldRules) {
   p.approach_distance = 0.8;  // above max_creep 0.5
   p.dwell_time = 0.3;         // suction needs 0.5 s
   p.retract_policy = "sideways";
+  p.mode = "trot";
+  p.crawl_min_speed = 0.08;  // above crawl_dwell_speed 0.05
   const auto errors = p.validate();
   auto has = [&](const std::string& t) {
     return std::any_of(errors.begin(), errors.end(), [&](const std::string& e) { return e.find(t) != std::string::npos; });
@@ -304,6 +306,8 @@ TEST(TaskHarvest, ParametersAreValidatedWithCrossFieldRules) {
   EXPECT_TRUE(has("approach_distance"));
   EXPECT_TRUE(has("dwell_time"));
   EXPECT_TRUE(has("retract_policy = 'sideways'"));
+  EXPECT_TRUE(has("mode = 'trot'"));
+  EXPECT_TRUE(has("crawl_min_speed"));
   EXPECT_THROW(HarvestMachine m(p), std::invalid_argument);
 }
 

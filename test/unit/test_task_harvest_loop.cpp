@@ -163,3 +163,46 @@ TEST(TaskHarvestLoop, PaperLikeSettingsArePickedButSlower) {
   EXPECT_TRUE(slow.all_picked);
   EXPECT_GT(slow.cycle, fast.cycle + 0.3);
 }
+
+// Harvest mode crawl: the rover keeps moving along the row while the arm takes the bolls as they
+// pass the nozzle; it stops only where bolls level with each other need the arm in turn.
+TEST(TaskHarvestLoop, CrawlPicksDenseRowsWithoutCreepingToEveryBoll) {
+  HarvestParams crawl;
+  crawl.mode = "crawl";
+  for (uint32_t seed = 1; seed <= 3; ++seed) {
+    const auto row = plantRow(20, seed);
+    const RowResult stop = runRow(HarvestParams(), FakeWorldParams(), row);
+    const RowResult r = runRow(crawl, FakeWorldParams(), row);
+    print("crawl, 20-boll plant row seed " + std::to_string(seed), r, row.size());
+    print("stop and creep, same row", stop, row.size());
+    EXPECT_TRUE(r.all_picked) << seed;
+    EXPECT_EQ(r.failed, 0u);
+    EXPECT_EQ(r.confirmed, 20u) << "every boll counted from the hose";
+    EXPECT_LE(r.creeps, 2) << "creeps are the fallback, not the rule (stop and creep: " << stop.creeps << ")";
+    // The fake's creeps are ideal (no dead band, 0.2 s settle), so here stop and creep is the
+    // quicker (~1.9 s); the simulator's creeps take 3-4 s (docs/harvest.md).  A regression guard:
+    EXPECT_LE(r.cycle, 2.6) << seed;
+  }
+}
+
+// A boll that will not come off: the crawl tries it again at once, standing, and then gives it
+// up; it never creeps back for it.
+TEST(TaskHarvestLoop, CrawlRetriesInPlaceThenGivesUpWithoutCreepingBack) {
+  HarvestParams crawl;
+  crawl.mode = "crawl";
+  auto row = plantRow(6, 2);
+  row[2].sticky = true;
+  Loop loop(crawl, FakeWorldParams());
+  loop.world.bolls = row;
+  loop.startHarvest();
+  ASSERT_TRUE(loop.runUntil([&] { return loop.last.status.bolls_picked + loop.last.status.bolls_failed >= 6; }, 120.0));
+  EXPECT_GT(loop.world.t, 10.0);
+  EXPECT_EQ(loop.last.status.bolls_picked, 5u);
+  EXPECT_EQ(loop.last.status.bolls_failed, 1u);
+  int creeps = 0, retries = 0;
+  for (const auto& c : loop.world.nav_log) creeps += c.command == NavigationRequest::kCreep;
+  for (const auto& e : loop.events)
+    retries += e.type == cotton_rover::task::HarvestEvent::kPickFailed && e.text.find("trying again in place") != std::string::npos;
+  EXPECT_EQ(creeps, 0);
+  EXPECT_EQ(retries, 1) << "max_attempts 2: one retry";
+}

@@ -206,7 +206,8 @@ class Navigator {
   bool follow(double max_speed = 0.0);
   /// PAUSE: stop and hold, keeping the progress.  Valid while FOLLOWING or CREEPING.
   bool pause();
-  /// RESUME: continue following after PAUSE, CREEP_DONE or FAULT (progress kept).
+  /// RESUME: continue following after PAUSE, CREEP_DONE or FAULT (progress kept); while
+  /// FOLLOWING, a new `max_speed` > 0 replaces the speed cap (the harvest crawl sets its speed so).
   bool resume(double max_speed = 0.0);
   /// CREEP: move by `distance` [m] along the encoder (+ forward), then CREEP_DONE.
   bool creep(double distance, double max_speed = 0.0);

@@ -21,6 +21,7 @@
 #include "cotton_rover/control/path.h"
 #include "cotton_rover/eval/error_stats.h"
 #include "cotton_rover/eval/picking_table.h"
+#include "cotton_rover/sim/picking.h"
 #include "cotton_rover/perception/boll_perception.h"
 #include "cotton_rover/sim/world.h"
 #include "cotton_rover/task/harvest.h"
@@ -118,6 +119,8 @@ struct HarvestRunResult {
   int transitions = 0;
   std::vector<task::TransitionRecord> log;
   std::vector<task::HarvestEvent> events;
+  /// The simulator's resolved pick attempts (with keep_log): the truth behind the machine's events.
+  std::vector<sim::PickEvent> sim_picks;
 };
 
 /// The renderer's boxes of the open bolls of `frame` (left image) with visible_fraction >=

@@ -50,6 +50,19 @@ struct HarvestParams {
   bool sweep_order = false;           ///< creep to the rearmost candidate first (none is left behind)
   bool stop_roll_allowance = false;   ///< after FOLLOW paused for a boll, widen max_creep_back by the roll
   double follow_speed = 0.30;         ///< FOLLOW / RESUME speed limit [m/s] (0 = default)
+  // Crawl (mode "crawl": pick while the rover moves)
+  std::string mode = "stop";          ///< stop (stop and creep to every boll) | crawl
+  double crawl_lookahead = 0.60;      ///< the crawl plans the bolls this far ahead of the nozzle [m]
+  double crawl_dwell_speed = 0.05;    ///< rover speed while the nozzle extends onto a boll and dwells [m/s]
+  double crawl_min_speed = 0.03;      ///< a crawl slower than this stops the rover instead [m/s]
+  double crawl_approach_time = 1.5;   ///< approach speed = dwell speed + distance to go / this [s]
+  double crawl_stop_lag = 0.5;        ///< the rover covers speed x this while its speed settles [s]
+  double crawl_engage_lead = 0.015;   ///< the nozzle should reach a boll this far before it passes [m]
+  double crawl_latency = 0.10;        ///< command-to-motion delay of arm and status (timing the extension) [s]
+  double crawl_cluster = 0.02;        ///< bolls within this along x of the frontmost: arm order by time [m]
+  double crawl_fallback_behind = 0.10;  ///< a passed candidate this far behind: stop and creep back [m]
+  bool crawl_retry_in_place = true;   ///< no hose count after a crawl's dwell: stop and try again at once
+  double crawl_hose_wait = 0.25;      ///< after the dwell, wait this long for the hose count [s]
   // Manipulator
   double manipulator_speed = 1.5;     ///< MOVE_TO speed limit [m/s]
   double manipulator_acceleration = 3.0;  ///< assumed belt acceleration (move-time estimates) [m/s^2]
@@ -135,6 +148,38 @@ struct HarvestParams {
     v.number("creep_speed", creep_speed, 0.0, 1.0, "m/s", "CREEP speed limit; 0 = navigation default");
     v.number("follow_speed", follow_speed, 0.0, 3.0, "m/s",
              "FOLLOW / RESUME speed limit while harvesting; 0 = navigation default");
+    v.text("mode", mode, {"stop", "crawl"},
+           "stop: the rover stops and creeps level with every boll (the paper's Algorithm 1); crawl: it "
+           "keeps moving at a speed set from the bolls ahead and the arm picks them as they pass the nozzle "
+           "(stop and creep back only for a boll the crawl missed)");
+    v.number("crawl_lookahead", crawl_lookahead, 0.05, 5.0, "m",
+             "crawl: bolls this far ahead of the nozzle are planned (speed, arm order); none: follow");
+    v.number("crawl_dwell_speed", crawl_dwell_speed, 0.005, 0.3, "m/s",
+             "crawl: rover speed while the nozzle extends onto a boll and dwells (the boll must stay within the "
+             "nozzle's capture for the dwell)");
+    v.number("crawl_min_speed", crawl_min_speed, 0.0, 0.3, "m/s",
+             "crawl: a planned speed below this stops the rover (PAUSE) until the arm is ready");
+    v.number("crawl_approach_time", crawl_approach_time, 0.1, 10.0, "s",
+             "crawl: approach speed = crawl_dwell_speed + distance to the extension point / this");
+    v.number("crawl_stop_lag", crawl_stop_lag, 0.0, 5.0, "s",
+             "crawl: the rover still covers its speed x this while slowing (drive time constant); the approach "
+             "counts it as covered");
+    v.number("crawl_engage_lead", crawl_engage_lead, 0.0, 0.1, "m",
+             "crawl: the nozzle should reach a boll while it is still this far ahead of the nozzle plane");
+    v.number("crawl_latency", crawl_latency, 0.0, 1.0, "s",
+             "crawl: delay from an arm command to motion, plus the status period (times the extension)");
+    v.number("crawl_cluster", crawl_cluster, 0.0, 0.5, "m",
+             "crawl: among the bolls within this along x of the frontmost, the arm takes the quickest to reach "
+             "first");
+    v.flag("crawl_retry_in_place", crawl_retry_in_place,
+           "crawl: a boll not in the hose after its dwell is tried again at once, the rover standing, while it "
+           "is still at the nozzle (up to max_attempts); false: the verification and the fallback decide");
+    v.number("crawl_hose_wait", crawl_hose_wait, 0.0, 2.0, "s",
+             "crawl: after the dwell, wait at most this for the hose count before trying again (transit time "
+             "plus the status period)");
+    v.number("crawl_fallback_behind", crawl_fallback_behind, 0.0, 2.0, "m",
+             "crawl: a candidate the crawl passed, this far behind the nozzle: stop and creep back to it "
+             "(stop-and-creep fallback, up to max_creep_back)");
     v.number("manipulator_speed", manipulator_speed, 0.05, 1.5, "m/s", "MOVE_TO belt speed limit (paper: 1.5)");
     v.number("manipulator_acceleration", manipulator_acceleration, 0.1, 20.0, "m/s^2",
              "belt acceleration assumed for move-time estimates (nearest-first order)");
