@@ -23,7 +23,7 @@ detector:
   flip_pass: false  # test-time augmentation: also run the horizontally mirrored frame (at every input size) and fuse the passes (a box's score is the mean over the passes, 0 for a pass that missed it); each pass costs a forward pass [bool] default false
   extra_input_widths: []  # test-time augmentation: further passes at these input widths, multiples of 32 (the height scaled alike, rounded to a multiple of 32); empty = none [px] default [], range [32, 4096]
   fusion_iou: 0.55  # with several passes: boxes of two passes overlapping at least this are one object [1] default 0.55, range [0.05, 1]
-  box_voting_iou: 0.5  # 0 = off; else each box kept by NMS becomes the score-weighted mean of the candidate boxes (down to a score of 0.05; 0.01 with several passes) overlapping it at least this much; 0.5 for the field model: better boxes on touching real bolls (CC BY valid+test 0.911 / 0.842 against 0.904 / 0.836 without), see docs/detection_training.md [1] default 0, range [0, 1]
+  box_voting_iou: 0.5  # 0 = off; else each box kept by NMS becomes the score-weighted mean of the candidate boxes (down to a score of 0.05; 0.01 with several passes) overlapping it at least this much; 0.5 for the field model: better boxes on touching real bolls (stage 5, CC BY valid+test: 0.911 / 0.842 against 0.904 / 0.836 without; stage 6 with it: 0.920 / 0.868), see docs/detection_training.md [1] default 0, range [0, 1]
 stereo:
   method: sgbm  # semi-global matching of the box's rows (robust to partial occlusion) or ZNCC template matching [sgbm|zncc] default sgbm
   min_disparity: 30  # smallest disparity searched (farthest boll: f B / d) [px] default 30, range [1, 1000]
