@@ -276,7 +276,7 @@ void endPick(HarvestContext& c, bool verify = true);
 /// harvest_crawl.cpp.
 std::unique_ptr<State<HarvestContext>> makeCrawlState(const HarvestParams& params);
 
-/// The nested HARVEST machine (LOOK, FOLLOW, CREEP, MOVE_VERTICAL, PICK); harvest_states.cpp.
+/// The nested HARVEST machine (LOOK, FOLLOW, CRAWL, CREEP, MOVE_VERTICAL, PICK); harvest_states.cpp.
 std::unique_ptr<StateMachine<HarvestContext>> buildHarvest(const HarvestParams& params);
 
 /// Top-level machine (IDLE, HOMING, HARVEST, FINISHED, FAULT); `harvest` receives the nested

@@ -4,7 +4,9 @@
 /// rover forward / back, move the arm up / down, pick, or keep following the path") on the
 /// task state machine library (state_machine.h), made faster: several bolls per rover stop,
 /// nearest-first, the arm pre-positioned while the rover creeps, suction kept on between picks,
-/// a short standoff retract, picks verified in the background.  ROS-free: the `harvest` node
+/// a short standoff retract, picks verified in the background; with mode "crawl" (the shipped
+/// default) the rover keeps moving and the arm picks each boll as it passes the nozzle
+/// (harvest_crawl.cpp), stop and creep being the fallback.  ROS-free: the `harvest` node
 /// converts messages into HarvestInputs, calls update() every tick and sends the outputs.
 /// docs/harvest.md draws the machine and explains every parameter.
 ///
@@ -404,7 +406,7 @@ struct HarvestOutputs {
 
 struct HarvestContext;  // the machine's shared data (src/task/harvest_context.h)
 
-/// The harvest task: IDLE -start-> HOMING -> HARVEST (LOOK, FOLLOW, CREEP, MOVE_VERTICAL,
+/// The harvest task: IDLE -start-> HOMING -> HARVEST (LOOK, FOLLOW, CRAWL, CREEP, MOVE_VERTICAL,
 /// PICK (EXTEND, DWELL, RETRACT, VERIFY)) -> FINISHED; any fault -> FAULT (recovery by reset()
 /// or start() once the fault has cleared).  Operator commands take effect at the next update().
 /// The harvest node's auto_start rule (also replayed by `scripts/replay --stack harvest`): the
