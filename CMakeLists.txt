@@ -201,9 +201,9 @@ target_link_libraries(${PROJECT_NAME}_perception ${PROJECT_NAME}_common ${OpenCV
 add_library(${PROJECT_NAME}_task
   src/task/boll_memory.cpp
   src/task/harvest.cpp
+  src/task/harvest_crawl.cpp
   src/task/harvest_machine.cpp
   src/task/harvest_states.cpp
-  src/task/harvest_crawl.cpp
   src/task/manipulator_commander.cpp
 )
 target_link_libraries(${PROJECT_NAME}_task ${PROJECT_NAME}_common)
