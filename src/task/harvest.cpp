@@ -184,8 +184,7 @@ void HarvestMachine::applyCommands() {
     if (active && root_->pause(c, now)) {
       c.stopArm();
       c.setTools(false, false);
-      const NavState s = c.navState();
-      if (s == NavState::kFollowing || s == NavState::kCreeping) c.sendNav(NavigationRequest::kPause);
+      if (c.roverMayMove()) c.sendNav(NavigationRequest::kPause);
       c.event(HarvestEvent::kCommand, 0, "pause");
     }
   }

@@ -166,6 +166,15 @@ struct HarvestContext {
     nav_cmd_time = now;
   }
   NavState navState() const { return in.nav.state; }
+  /// The rover may be moving or about to: following or creeping, or the last command sent was
+  /// FOLLOW / RESUME / CREEP (the status may not show it yet: a PAUSE must still go out).
+  bool roverMayMove() const {
+    const NavState s = in.nav.state;
+    if (s == NavState::kFollowing || s == NavState::kCreeping) return true;
+    if (!last_nav) return false;
+    const auto cmd = last_nav->command;
+    return cmd == NavigationRequest::kFollow || cmd == NavigationRequest::kResume || cmd == NavigationRequest::kCreep;
+  }
   bool roverStanding() const {
     const NavState s = in.nav.state;
     return s == NavState::kIdle || s == NavState::kPaused || s == NavState::kCreepDone ||

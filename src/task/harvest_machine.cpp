@@ -139,7 +139,7 @@ class FaultState : public HState {
     const NavState s = c.navState();
     if (c.params.fault_nav_command == "stop") {
       if (s != NavState::kIdle) c.sendNav(Nav::kStop);
-    } else if (s == NavState::kFollowing || s == NavState::kCreeping) {
+    } else if (c.roverMayMove()) {  // also a RESUME still in flight (the crawl sends them often)
       c.sendNav(Nav::kPause);
     }
   }

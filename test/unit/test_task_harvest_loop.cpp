@@ -206,3 +206,31 @@ TEST(TaskHarvestLoop, CrawlRetriesInPlaceThenGivesUpWithoutCreepingBack) {
   EXPECT_EQ(creeps, 0);
   EXPECT_EQ(retries, 1) << "max_attempts 2: one retry";
 }
+
+// A fault right after a RESUME, while the navigation status still says PAUSED (the crawl sends
+// RESUME often): the FAULT still sends PAUSE, and the rover ends standing.
+TEST(TaskHarvestLoop, AFaultWithAResumeInFlightStillPausesTheRover) {
+  HarvestParams crawl;
+  crawl.mode = "crawl";
+  auto row = plantRow(6, 2);
+  row[2].sticky = true;  // the retry in place stops the rover, then resumes it
+  FakeWorldParams wp;
+  Loop loop(crawl, wp);
+  loop.world.nav_latency = 0.2;
+  loop.world.bolls = row;
+  loop.startHarvest();
+  bool resumed_while_paused = false;
+  loop.runUntil([&] {
+    resumed_while_paused = loop.last.nav && loop.last.nav->command == NavigationRequest::kResume &&
+                           loop.world.nav == NavState::kPaused;
+    return resumed_while_paused;
+  }, 120.0);
+  ASSERT_TRUE(resumed_while_paused);
+  loop.machine.setEstop(true);
+  loop.step();
+  ASSERT_TRUE(loop.last.nav.has_value());
+  EXPECT_EQ(loop.last.nav->command, NavigationRequest::kPause);
+  loop.runUntil([] { return false; }, 2.0);
+  EXPECT_EQ(loop.world.nav, NavState::kPaused);
+  EXPECT_NEAR(loop.world.speed, 0.0, 1e-6);
+}
