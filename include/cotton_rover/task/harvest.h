@@ -4,8 +4,8 @@
 /// rover forward / back, move the arm up / down, pick, or keep following the path") on the
 /// task state machine library (state_machine.h), made faster: several bolls per rover stop,
 /// nearest-first, the arm pre-positioned while the rover creeps, suction kept on between picks,
-/// a short standoff retract, picks verified in the background; with mode "crawl" (the shipped
-/// default) the rover keeps moving and the arm picks each boll as it passes the nozzle
+/// a short standoff retract, picks verified in the background; with mode "crawl" (opt-in;
+/// config/harvest.yaml ships "stop") the rover keeps moving and the arm picks each boll as it passes the nozzle
 /// (harvest_crawl.cpp), stop and creep being the fallback.  ROS-free: the `harvest` node
 /// converts messages into HarvestInputs, calls update() every tick and sends the outputs.
 /// docs/harvest.md draws the machine and explains every parameter.
