@@ -16,6 +16,13 @@
 namespace cotton_rover {
 namespace task {
 
+/// Metres with three decimals, for event texts.
+inline std::string mm(double metres) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.3f", metres);
+  return buf;
+}
+
 /// The boll being worked on (copied, so a pruned track cannot pull it away).
 struct PickTarget {
   uint32_t id = 0;
@@ -166,6 +173,15 @@ struct HarvestContext {
     nav_cmd_time = now;
   }
   NavState navState() const { return in.nav.state; }
+  /// The speed cap while following in the harvest: follow_speed, or 0.3 m/s when that is 0
+  /// (a RESUME needs a value to replace a crawl's slower cap).
+  double followCap() const { return params.follow_speed > 0.0 ? params.follow_speed : 0.3; }
+  /// Never chase this boll again: it is `behind` [m] behind the nozzle, out of the creep's reach.
+  /// (evaluate harvest tells the reach causes apart by this text.)
+  void skipBehind(uint32_t id, double behind) {
+    memory.markSkipped(id);
+    event(HarvestEvent::kBollSkipped, id, "boll " + std::to_string(id) + " skipped: " + mm(behind) + " m behind");
+  }
   /// The rover may be moving or about to: following or creeping, or the last command sent was
   /// FOLLOW / RESUME / CREEP (the status may not show it yet: a PAUSE must still go out).
   bool roverMayMove() const {
@@ -206,13 +222,6 @@ struct HarvestContext {
     return false;
   }
 };
-
-/// Metres with three decimals, for event texts.
-inline std::string mm(double metres) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.3f", metres);
-  return buf;
-}
 
 inline PickTarget targetOf(const BollRecord& r) { return {r.id, r.along, r.horizontal, r.vertical}; }
 

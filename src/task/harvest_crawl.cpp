@@ -60,8 +60,7 @@ class CrawlState : public State<HarvestContext> {
         c.target.reset();
         phase_ = kSelect;
       } else {
-        startRetract(c, now);
-        engaged_ = false;
+        startRetract(c, now, false);
       }
     }
     switch (phase_) {
@@ -78,7 +77,8 @@ class CrawlState : public State<HarvestContext> {
   void onPause(HarvestContext&, double) override { path_.interrupted(); }
   void onResume(HarvestContext& c, double now) override {
     commanded_ = std::numeric_limits<double>::quiet_NaN();  // the pause stopped the rover: send again
-    if (phase_ == kExtend || phase_ == kDwell || phase_ == kRetry) startRetract(c, now);  // the boll has moved on
+    if (phase_ == kExtend || phase_ == kDwell || phase_ == kRetry)
+      startRetract(c, now, phase_ == kDwell);  // the boll has moved on
   }
 
  private:
@@ -94,9 +94,6 @@ class CrawlState : public State<HarvestContext> {
   double roverSpeed(const HarvestContext& c) const {
     const double a = c.memory.progressAt(c.now - 0.25), b = c.progress();
     return std::isfinite(a) && std::isfinite(b) ? std::max(0.0, (b - a) / 0.25) : 0.0;
-  }
-  double cruise(const HarvestContext& c) const {
-    return c.params.follow_speed > 0.0 ? c.params.follow_speed : 0.3;
   }
   /// Where the extension towards the target should start (x of the boll) and how long it takes.
   double extendTime(const HarvestContext& c) const {
@@ -117,7 +114,7 @@ class CrawlState : public State<HarvestContext> {
     // Once the target is at the nozzle, the bolls behind it set how fast the rover may go on.
     if (c.target && phase_ != kPrep) v = std::min(v, queueSpeed(c));
     const bool stand = !(v >= p.crawl_min_speed) || v <= 0.0;
-    v = stand ? 0.0 : std::min(v, cruise(c));
+    v = stand ? 0.0 : std::min(v, c.followCap());
     const bool stale = c.now - c.nav_cmd_time > p.nav_ack_timeout;
     if (stand) {
       if (ns == NavState::kFollowing && (commanded_ != 0.0 || stale)) {
@@ -205,8 +202,7 @@ class CrawlState : public State<HarvestContext> {
     for (const auto* r : cands) {
       const double x = c.memory.relativeX(*r);
       if (x < -p.max_creep_back) {
-        c.memory.markSkipped(r->id);
-        c.event(HarvestEvent::kBollSkipped, r->id, "boll " + std::to_string(r->id) + " skipped: " + mm(-x) + " m behind");
+        c.skipBehind(r->id, -x);
         continue;
       }
       if (x > p.crawl_lookahead) continue;
@@ -305,8 +301,7 @@ class CrawlState : public State<HarvestContext> {
       c.event(HarvestEvent::kPickFailed, c.target->id,
               bollText(*c.target, x) + " passed before the nozzle engaged it");
       missed_.insert(c.target->id);
-      startRetract(c, now);  // the nozzle never engaged: nothing to verify
-      engaged_ = false;
+      startRetract(c, now, false);  // the nozzle never engaged: nothing to verify
       return std::nullopt;
     } else if (now - phase_since_ > p.move_timeout) {
       return Outcome("fault", "extension onto " + bollText(*c.target, x) + " took over " + mm(p.move_timeout) + " s");
@@ -320,7 +315,7 @@ class CrawlState : public State<HarvestContext> {
     const double x = relX(c);
     const bool built = std::isfinite(c.vacuum_on_since) && now - c.vacuum_on_since >= p.vacuum_build_time;
     if (x < -p.engage_distance) {  // gone past the nozzle
-      startRetract(c, now);
+      startRetract(c, now, true);
       return std::nullopt;
     }
     if (now - phase_since_ < p.dwell_time || !built) {
@@ -350,7 +345,7 @@ class CrawlState : public State<HarvestContext> {
         return std::nullopt;
       }
     }
-    startRetract(c, now);
+    startRetract(c, now, true);
     return std::nullopt;
   }
 
@@ -370,7 +365,8 @@ class CrawlState : public State<HarvestContext> {
     return std::nullopt;
   }
 
-  void startRetract(HarvestContext& c, double now) {
+  /// `verify`: the nozzle engaged the boll (a dwell), so its verification follows the retract.
+  void startRetract(HarvestContext& c, double now, bool verify) {
     const HarvestParams& p = c.params;
     const bool hold = p.keep_vacuum_on && c.candidateNear(c.target->id);
     c.setTools(hold, hold && p.brush);
@@ -378,7 +374,7 @@ class CrawlState : public State<HarvestContext> {
     const double v = c.target->vertical;
     const double h = p.retract_policy == "home" ? 0.0 : c.clearDepth(s, s, v, v, *c.target);
     path_.set({{h, v}});
-    engaged_ = phase_ == kDwell;
+    engaged_ = verify;
     phase_ = kRetract;
     phase_since_ = now;
   }

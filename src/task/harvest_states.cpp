@@ -65,8 +65,7 @@ class LookState : public HState {
       const bool current = c.target && c.target->id == r->id;
       const bool level = std::fabs(x) <= p.along_tolerance * (current ? 1.3 : 1.0);
       if (!level && x < -max_back) {
-        c.memory.markSkipped(r->id);
-        c.event(HarvestEvent::kBollSkipped, r->id, "boll " + std::to_string(r->id) + " skipped: " + mm(-x) + " m behind");
+        c.skipBehind(r->id, -x);
         continue;
       }
       // Past the path's end the progress stops growing (the projection onto the path clamps),
@@ -158,7 +157,7 @@ class FollowState : public HState {
       case kStart:
         if (ns == NavState::kFollowing) {
           // After a crawl the speed cap is the crawl's: back to follow_speed.
-          if (p.mode == "crawl") c.sendNav(Nav::kResume, 0.0, p.follow_speed > 0.0 ? p.follow_speed : 0.3);
+          if (p.mode == "crawl") c.sendNav(Nav::kResume, 0.0, c.followCap());
           phase_ = kFollowing;
         } else if (ns == NavState::kPaused || ns == NavState::kCreepDone) {
           c.sendNav(Nav::kResume, 0.0, p.follow_speed);
