@@ -27,7 +27,7 @@ stop_roll_allowance: false                 # after FOLLOW paused for a boll, max
 creep_speed: 0.15                          # CREEP speed limit; 0 = navigation default [m/s] default 0.15, range [0, 1]
 follow_speed: 0.3                          # FOLLOW / RESUME speed limit while harvesting; 0 = navigation default [m/s] default 0.3, range [0, 3]
 # --- crawl (mode crawl): pick while the rover moves; stop and creep back only for a boll the crawl missed
-mode: stop                                 # stop: the rover stops and creeps level with every boll (the paper's Algorithm 1); crawl: it keeps moving at a speed set from the bolls ahead and the arm picks them as they pass the nozzle (stop and creep back only for a boll the crawl missed) default stop, one of stop | crawl
+mode: crawl                                # stop: the rover stops and creeps level with every boll (the paper's Algorithm 1); crawl: it keeps moving at a speed set from the bolls ahead and the arm picks them as they pass the nozzle (stop and creep back only for a boll the crawl missed) default stop, one of stop | crawl
 crawl_lookahead: 0.6                       # crawl: bolls this far ahead of the nozzle are planned (speed, arm order); none: follow [m] default 0.6, range [0.05, 5]
 crawl_dwell_speed: 0.05                    # crawl: rover speed while the nozzle extends onto a boll and dwells (the boll must stay within the nozzle's capture for the dwell) [m/s] default 0.05, range [0.005, 0.3]
 crawl_min_speed: 0.03                      # crawl: a planned speed below this stops the rover (PAUSE) until the arm is ready [m/s] default 0.03, range [0, 0.3]

@@ -14,7 +14,10 @@ uint32 bolls_attempted          # picks started (reached)
 uint32 bolls_picked             # bolls that passed the hose sensor (hose_sensor: true), or that left
                                 # their place in the frames (hose_sensor: false, camera only)
 uint32 bolls_failed             # bolls given up on after max_attempts, still on the plant
-uint32 bolls_dropped            # bolls that left their place without passing the hose (knocked off)
-uint32 bolls_uncertain          # picks neither the hose nor the frames could settle
+uint32 bolls_dropped            # bolls seen to fall: needs positive evidence, which no shipped sensor gives: 0
+                                # (before 2026-12-22 it counted bolls gone from the frames without a hose
+                                # count; most were on the plant, hidden: they count uncertain now)
+uint32 bolls_uncertain          # not picked (no hose count), where they are unknown: not seen again at
+                                # their place, or no frame showed it in time
 float32 distance_travelled      # [m]
 float32 elapsed                 # since start [s]

@@ -25,7 +25,6 @@ const char* bollStatusName(BollRecord::Status s) {
     case BollRecord::Status::kPicked: return "picked";
     case BollRecord::Status::kGivenUp: return "given up";
     case BollRecord::Status::kSkipped: return "skipped";
-    case BollRecord::Status::kDropped: return "dropped";
     case BollRecord::Status::kUncertain: return "uncertain";
   }
   return "?";
@@ -208,8 +207,8 @@ FrameUpdate BollMemory::addFrame(const std::vector<BollTarget>& bolls, double st
         r->status = BollRecord::Status::kCandidate;
         out.retry.push_back(p.id);
       } else {
-        if (r) r->status = BollRecord::Status::kDropped;
-        out.dropped.push_back(p.id);
+        if (r) r->status = BollRecord::Status::kUncertain;
+        out.unseen.push_back(p.id);
       }
       pending_.erase(pending_.begin() + static_cast<long>(k));
       continue;
@@ -308,7 +307,7 @@ void BollMemory::startVerification(uint32_t id, double after) {
 void BollMemory::reconsider(BollRecord& r) {
   // A boll settled as gone but seen again at its place is still there: retry or give up.
   using S = BollRecord::Status;
-  if (r.status != S::kPicked && r.status != S::kDropped && r.status != S::kUncertain) return;
+  if (r.status != S::kPicked && r.status != S::kUncertain) return;
   reappeared_.emplace_back(r.id, r.status);
   r.status = r.attempts >= params_.max_attempts ? S::kGivenUp : S::kCandidate;
 }

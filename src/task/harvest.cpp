@@ -132,7 +132,7 @@ HarvestMachine::HarvestMachine(const HarvestParams& params) {
     }
     if (r.to == "HOMING" && r.from != "FAULT") {  // a new run
       c.memory.forgetBolls();
-      c.detected = c.attempted = c.picked = c.failed = c.dropped = c.uncertain = 0;
+      c.detected = c.attempted = c.picked = c.failed = c.uncertain = 0;
       c.hose_windows.clear();
       c.distance = 0.0;
       c.started_at = c.now;
@@ -281,7 +281,7 @@ HarvestOutputs HarvestMachine::update(const HarvestInputs& inputs) {
       c.event(HarvestEvent::kPickConfirmed, id, "boll " + std::to_string(id) + " gone from the frames: picked");
     }
     if (c.params.hose_sensor) {
-      c.gone_without_count += static_cast<int>(u.dropped.size());  // a boll's last attempt only
+      c.gone_without_count += static_cast<int>(u.unseen.size());  // a boll's last attempt only
       if (c.params.hose_check_attempts > 0 && c.gone_without_count >= c.params.hose_check_attempts &&
           !c.hose_warned) {
         c.hose_warned = true;
@@ -291,10 +291,14 @@ HarvestOutputs HarvestMachine::update(const HarvestInputs& inputs) {
                     "(unplugged, dirty or blocked hose?)");
       }
     }
-    for (uint32_t id : u.dropped) {
-      ++c.dropped;
+    // Not in the hose and not seen again: no evidence of where it is (mostly still on the plant,
+    // hidden from the stereo; sometimes knocked off), so neither picked nor dropped.
+    for (uint32_t id : u.unseen) {
+      ++c.uncertain;
       c.event(HarvestEvent::kPickFailed, id,
-              "boll " + std::to_string(id) + " gone from its place without passing the hose: dropped");
+              "boll " + std::to_string(id) +
+                  " not through the hose and not seen again at its place: uncertain (on the plant out of "
+                  "view, or knocked off)");
     }
     for (uint32_t id : u.uncertain) {
       ++c.uncertain;
@@ -302,8 +306,7 @@ HarvestOutputs HarvestMachine::update(const HarvestInputs& inputs) {
               "boll " + std::to_string(id) + ": neither the hose nor the frames settled the pick: uncertain");
     }
     for (const auto& [id, was] : u.reappeared) {
-      uint32_t* n = was == BollRecord::Status::kDropped     ? &c.dropped
-                    : was == BollRecord::Status::kUncertain ? &c.uncertain
+      uint32_t* n = was == BollRecord::Status::kUncertain ? &c.uncertain
                     : c.params.hose_sensor                  ? nullptr  // the hose's count stands
                                                             : &c.picked;
       if (n && *n > 0) --*n;
@@ -377,7 +380,7 @@ HarvestStatus HarvestMachine::status() const {
   s.bolls_attempted = c.attempted;
   s.bolls_picked = c.picked;
   s.bolls_failed = c.failed;
-  s.bolls_dropped = c.dropped;
+  s.bolls_dropped = 0;  // no shipped sensor sees a boll fall (HarvestStatus::bolls_dropped)
   s.bolls_uncertain = c.uncertain;
   s.distance_travelled = c.distance;
   s.elapsed = c.elapsed;

@@ -94,7 +94,7 @@ struct HarvestContext {
   bool hose_seen_valid = false;
 
   // Counters (HarvestStatus).
-  uint32_t detected = 0, attempted = 0, picked = 0, failed = 0, dropped = 0, uncertain = 0;
+  uint32_t detected = 0, attempted = 0, picked = 0, failed = 0, uncertain = 0;
   double distance = 0.0;
   double started_at = std::numeric_limits<double>::quiet_NaN();
   double elapsed = 0.0;

@@ -442,8 +442,7 @@ class VerifyState : public HState {
     if (r && r->status == BollRecord::Status::kPending) return std::nullopt;
     if (!r || r->status == BollRecord::Status::kPicked)
       return Outcome("picked", c.params.hose_sensor ? "boll through the hose" : "boll gone from the frames");
-    if (r->status == BollRecord::Status::kDropped) return Outcome("failed", "boll gone without passing the hose");
-    if (r->status == BollRecord::Status::kUncertain) return Outcome("failed", "pick not settled");
+    if (r->status == BollRecord::Status::kUncertain) return Outcome("failed", "not through the hose, not seen again");
     return Outcome("failed", "boll still there");
   }
   bool finishOnPreempt() const override { return true; }

@@ -76,7 +76,7 @@ int usage(const std::string& error) {
   std::cerr
       << "usage: evaluate_detection --images DIR [--labels DIR] | --data DIR  [--ignore DIR|none]\n"
          "           [--config YAML] [--model PREFIX] [--threshold T] [--nms T] [--iou T]\n"
-         "           [--classes LIST] [--save DIR] [--json OUT] [--threads N]\n"
+         "           [--classes LIST] [--save DIR] [--sweep T1,T2,..] [--json OUT] [--threads N]\n"
          "       evaluate_detection --stereo [--scenario YAML] [--frames N] [--seed S]\n"
          "           [--model PREFIX] [--config YAML] [--boxes detector|labels|visible]\n"
          "           [--boll-radius R] [--json OUT] [--threads N] [--verbose] [--debug-dir DIR]\n"
@@ -93,7 +93,9 @@ int usage(const std::string& error) {
          "  --ignore: \"difficult\" boxes (YOLO txt), counted neither way; default the ignore/\n"
          "  beside the labels directory when it exists (render_dataset), none = strict.\n"
          "  --save DIR: DIR/<stem>.jpg per image: detections green with score, labels blue,\n"
-         "  labels of classes not evaluated grey dashed, difficult boxes yellow.\n";
+         "  labels of classes not evaluated grey dashed, difficult boxes yellow.\n"
+         "  --sweep 0.2,0.25,..: also precision / recall at these confidences, from the same\n"
+         "  detections (one run; JSON \"sweep\": threshold, precision, recall, TP, FP).\n";
   return 2;
 }
 
@@ -369,6 +371,14 @@ int main(int argc, char** argv) {
       else if (a == "--boxes") ok = value(o.boxes);
       else if (a == "--debug-dir") ok = value(o.debug_dir);
       else if (a == "--threshold") { ok = value(v); if (ok) o.threshold = std::stod(v); }
+      else if (a == "--sweep") {
+        ok = value(v);
+        for (size_t at = 0; ok && at < v.size();) {
+          const size_t end = std::min(v.find(',', at), v.size());
+          o.sweep.push_back(std::stod(v.substr(at, end - at)));
+          at = end + 1;
+        }
+      }
       else if (a == "--nms") { ok = value(v); if (ok) o.nms = std::stod(v); }
       else if (a == "--iou") { ok = value(v); if (ok) o.iou = std::stod(v); }
       else if (a == "--boll-radius") { ok = value(v); if (ok) o.boll_radius = std::stod(v); }
@@ -393,6 +403,8 @@ int main(int argc, char** argv) {
   if (std::isfinite(o.threshold) && !(o.threshold >= 0.0 && o.threshold <= 1.0))
     return usage("--threshold must be in [0, 1]");
   if (std::isfinite(o.nms) && !(o.nms >= 0.0 && o.nms <= 1.0)) return usage("--nms must be in [0, 1]");
+  for (const double t : o.sweep)
+    if (!(t >= 0.0 && t <= 1.0)) return usage("--sweep: every threshold must be in [0, 1]");
   // The YOLO layout: --data DIR, or --images naming the set's root or its images/.
   if (!o.data.empty()) {
     if (!o.images.empty() || !o.labels.empty()) return usage("--data replaces --images and --labels");

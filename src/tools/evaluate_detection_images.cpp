@@ -243,7 +243,8 @@ int runImages(const EvalOptions& o) {
   LabelStats labels, ignore_stats;
   double total_ms = 0.0;
   int timed = 0, difficult = 0, saved = 0;
-  const double floor = std::min(opt.confidence_threshold, 0.005);  // AP needs the low-scoring boxes too
+  double floor = std::min(opt.confidence_threshold, 0.005);
+  for (const double t : o.sweep) floor = std::min(floor, t);  // AP needs the low-scoring boxes too
   for (size_t i = 0; i < names.size(); ++i) {
     const cv::Mat img = cv::imread(o.images + "/" + names[i], cv::IMREAD_COLOR);
     if (img.empty()) {
@@ -318,6 +319,19 @@ int runImages(const EvalOptions& o) {
     for (const auto& kv : m.per_class) with_truth += kv.second.truths > 0;
     std::cout << " (mean over the " << with_truth << " classes with labels)";
   }
+  std::ostringstream sweep_json;
+  sweep_json << "[";
+  for (size_t k = 0; k < o.sweep.size(); ++k) {
+    DetectionEvalOptions at_t = opt;
+    at_t.confidence_threshold = o.sweep[k];
+    const DetectionMetrics s = evaluateDetections(all, at_t);
+    std::cout << "\nsweep: confidence " << o.sweep[k] << ": precision " << s.precision
+              << ", recall " << s.recall << " (TP " << s.true_positives << ", FP " << s.false_positives << ")";
+    sweep_json << (k ? ", " : "") << "{\"threshold\": " << num(o.sweep[k]) << ", \"precision\": " << num(s.precision)
+               << ", \"recall\": " << num(s.recall) << ", \"true_positives\": " << s.true_positives
+               << ", \"false_positives\": " << s.false_positives << ", \"truths\": " << s.truths << "}";
+  }
+  sweep_json << "]";
   std::cout << "\nms per frame " << ms << " (mean wall time of detect(), OpenCV threads " << cv::getNumThreads()
             << ")\n";
   if (!o.save_dir.empty()) std::cout << "saved " << saved << " drawn images to " << o.save_dir << "\n";
@@ -362,7 +376,8 @@ int runImages(const EvalOptions& o) {
                        {"missing_label_files", std::to_string(labels.missing)},
                        {"images_dir", jsonString(o.images)}, {"labels_dir", jsonString(o.labels)},
                        {"ignore_dir", o.ignore.empty() ? "null" : jsonString(o.ignore)},
-                       {"saved_dir", o.save_dir.empty() ? "null" : jsonString(o.save_dir)}});
+                       {"saved_dir", o.save_dir.empty() ? "null" : jsonString(o.save_dir)},
+                       {"sweep", sweep_json.str()}});
   writeJson(o.json, kv);
   return 0;
 }

@@ -1,5 +1,6 @@
 // Positive pick evidence: a boll counts as picked only when it passes the hose's beam-break
-// sensor; gone without it is dropped; a pick no frame can settle is uncertain; frames that do
+// sensor; gone from the frames without it is uncertain (no evidence of a fall: stereo loses
+// bolls), as is a pick no frame can settle; frames that do
 // not show a boll's place say nothing; camera-only mode for rovers without the sensor.
 #include <gtest/gtest.h>
 
@@ -48,41 +49,42 @@ TEST(TaskPickEvidence, GoneWithHoseEvidenceIsPicked) {
   m.addFrame({}, 0.2);
   const auto u = m.addFrame({}, 0.3);
   ASSERT_EQ(u.confirmed.size(), 1u);
-  EXPECT_TRUE(u.dropped.empty());
+  EXPECT_TRUE(u.unseen.empty());
   EXPECT_EQ(m.find(5)->status, BollRecord::Status::kPicked);
 }
 
-TEST(TaskPickEvidence, GoneWithoutHoseEvidenceIsDroppedAndRetriedIfSeenAgain) {
+TEST(TaskPickEvidence, GoneWithoutHoseEvidenceIsUncertainAndRetriedIfSeenAgain) {
   HarvestParams p = evidenceParams();
   p.retry_unseen = false;
   BollMemory m = attempted(p, false);
   m.addFrame({}, 0.2);
   const auto u = m.addFrame({}, 0.3);
   EXPECT_TRUE(u.confirmed.empty()) << "absence alone is no pick";
-  ASSERT_EQ(u.dropped.size(), 1u);
-  EXPECT_EQ(m.find(5)->status, BollRecord::Status::kDropped);
+  ASSERT_EQ(u.unseen.size(), 1u);
+  EXPECT_TRUE(u.uncertain.empty()) << "unseen is its own list (the hose check counts it)";
+  EXPECT_EQ(m.find(5)->status, BollRecord::Status::kUncertain) << "absence is no evidence of a fall either";
   EXPECT_TRUE(m.candidates().empty());
   // Stereo had only lost it: it shows up at its place under a new track.
   const auto again = m.addFrame({at(9, 0.01, 0.0, 0.3, 0.6)}, 0.4);
   ASSERT_EQ(again.reappeared.size(), 1u);
-  EXPECT_EQ(again.reappeared[0].second, BollRecord::Status::kDropped);
+  EXPECT_EQ(again.reappeared[0].second, BollRecord::Status::kUncertain);
   EXPECT_EQ(m.find(9)->status, BollRecord::Status::kCandidate);
 }
 
-TEST(TaskPickEvidence, UnseenWithoutHoseEvidenceIsTriedAgainThenDropped) {
+TEST(TaskPickEvidence, UnseenWithoutHoseEvidenceIsTriedAgainThenUncertain) {
   BollMemory m = attempted(evidenceParams(), false);
   m.addFrame({}, 0.2);
   auto u = m.addFrame({}, 0.3);
   ASSERT_EQ(u.retry.size(), 1u) << "stereo may only have lost it: one more attempt";
-  EXPECT_TRUE(u.dropped.empty());
+  EXPECT_TRUE(u.unseen.empty());
   EXPECT_EQ(m.find(5)->status, BollRecord::Status::kCandidate);
   m.beginAttempt(5);
   m.countAttempt(5);  // max_attempts (2) reached
   m.startVerification(5, 0.35);
   m.addFrame({}, 0.4);
   u = m.addFrame({}, 0.5);
-  EXPECT_EQ(u.dropped.size(), 1u);
-  EXPECT_EQ(m.find(5)->status, BollRecord::Status::kDropped);
+  EXPECT_EQ(u.unseen.size(), 1u);
+  EXPECT_EQ(m.find(5)->status, BollRecord::Status::kUncertain);
 }
 
 TEST(TaskPickEvidence, StillThereWithHoseEvidenceIsRetried) {
@@ -123,7 +125,7 @@ TEST(TaskPickEvidence, ANewAttemptForgetsTheLastAttemptsEvidence) {
   m.startVerification(5, 0.25);
   m.addFrame({}, 0.3);
   const auto u = m.addFrame({}, 0.4);
-  EXPECT_EQ(u.dropped.size(), 1u) << "the second attempt had no hose count";
+  EXPECT_EQ(u.unseen.size(), 1u) << "the second attempt had no hose count";
 }
 
 TEST(TaskPickEvidence, CameraOnlyCountsAbsenceAsPicked) {
@@ -151,7 +153,7 @@ TEST(TaskPickEvidence, HarvestCountsTheHoseNotTheFrames) {
   EXPECT_EQ(l.count(HarvestEvent::kWarning), 0);
 }
 
-TEST(TaskPickEvidence, KnockedOffBollsAreDroppedNotPicked) {
+TEST(TaskPickEvidence, KnockedOffBollsAreUncertainNotPicked) {
   Loop l = shortRow();
   homedAt(l.world, 0.6);
   l.world.knock_off = true;
@@ -160,12 +162,13 @@ TEST(TaskPickEvidence, KnockedOffBollsAreDroppedNotPicked) {
   ASSERT_TRUE(l.runUntilState("FINISHED", 40.0));
   ASSERT_EQ(l.world.picks.size(), 1u) << "the boll left the plant";
   EXPECT_EQ(l.last.status.bolls_picked, 0u) << "but it never passed the hose";
-  EXPECT_EQ(l.last.status.bolls_dropped, 1u);
+  EXPECT_EQ(l.last.status.bolls_uncertain, 1u) << "the frames cannot tell a fall from a hidden boll";
+  EXPECT_EQ(l.last.status.bolls_dropped, 0u) << "no sensor saw it fall";
 }
 
 TEST(TaskPickEvidence, AnUnpluggedHoseSensorUndercountsItNeverInventsPicks) {
   HarvestParams p;
-  p.hose_check_attempts = 2;  // both bolls end dropped
+  p.hose_check_attempts = 2;  // both bolls end uncertain
   Loop l = shortRow(p);
   homedAt(l.world, 0.6);
   l.world.hose_sensor_on = false;
@@ -174,7 +177,7 @@ TEST(TaskPickEvidence, AnUnpluggedHoseSensorUndercountsItNeverInventsPicks) {
   ASSERT_TRUE(l.runUntilState("FINISHED", 40.0));
   EXPECT_EQ(l.world.picks.size(), 2u);
   EXPECT_EQ(l.last.status.bolls_picked, 0u);
-  EXPECT_EQ(l.last.status.bolls_dropped + l.last.status.bolls_uncertain, 2u);
+  EXPECT_EQ(l.last.status.bolls_uncertain, 2u);
   EXPECT_EQ(l.count(HarvestEvent::kWarning), 1) << "the operator is told to check the sensor, once";
 }
 

@@ -10,7 +10,9 @@
 /// `after` that show the boll's place (within verify_view_half_length of the camera) decide: a
 /// detection within verify_radius of the boll (or its own track near it) means it is still on
 /// the plant; absence in all of them means it left its place.  Whether it left into the hose is
-/// the hose sensor's evidence (hoseEvidence()): with it the boll was picked, without it dropped.
+/// the hose sensor's evidence (hoseEvidence()): with it the boll was picked; without it the boll
+/// is uncertain (absence from the frames is no evidence of a fall: stereo loses bolls under the
+/// camera), after retry_unseen's further attempts.
 /// A pick no frame settles within verify_timeout is picked on hose evidence, else uncertain.
 /// With hose_sensor false the frames alone decide (absent = picked).
 
@@ -32,8 +34,7 @@ struct BollRecord {
     kPicked,     ///< confirmed: never again
     kGivenUp,    ///< failed max_attempts times: never again
     kSkipped,    ///< out of the rover's reach for this run (too far behind, path finished)
-    kDropped,    ///< gone from its place without passing the hose: never again
-    kUncertain,  ///< neither the hose nor the frames settled the pick: never again
+    kUncertain,  ///< not picked (no hose count) and where it is unknown: never again
   };
   uint32_t id = 0;
   double along = 0.0;       ///< row coordinate [m]
@@ -54,9 +55,11 @@ const char* bollStatusName(BollRecord::Status s);
 struct FrameUpdate {
   std::vector<uint32_t> detected;   ///< reached min_times_seen in this frame
   std::vector<uint32_t> confirmed;  ///< left their place: picked (with hose evidence or camera only)
-  std::vector<uint32_t> dropped;    ///< left their place without hose evidence
+  /// Not at their place in the frames and not through the hose: uncertain (still on the plant
+  /// out of the stereo's view, or knocked off; the frames cannot tell which).
+  std::vector<uint32_t> unseen;
   std::vector<uint32_t> uncertain;  ///< not settled within verify_timeout, no hose evidence
-  /// Settled as gone earlier (picked, dropped or uncertain), seen again at their place: the
+  /// Settled as gone earlier (picked or uncertain), seen again at their place: the
   /// status they had (the boll is a candidate again, or given up).
   std::vector<std::pair<uint32_t, BollRecord::Status>> reappeared;
   std::vector<uint32_t> retry;      ///< picks failed, boll a candidate again

@@ -4,8 +4,8 @@
 /// rover forward / back, move the arm up / down, pick, or keep following the path") on the
 /// task state machine library (state_machine.h), made faster: several bolls per rover stop,
 /// nearest-first, the arm pre-positioned while the rover creeps, suction kept on between picks,
-/// a short standoff retract, picks verified in the background; with mode "crawl" (opt-in;
-/// config/harvest.yaml ships "stop") the rover keeps moving and the arm picks each boll as it passes the nozzle
+/// a short standoff retract, picks verified in the background; with mode "crawl" (the shipped
+/// default) the rover keeps moving and the arm picks each boll as it passes the nozzle
 /// (harvest_crawl.cpp), stop and creep being the fallback.  ROS-free: the `harvest` node
 /// converts messages into HarvestInputs, calls update() every tick and sends the outputs.
 /// docs/harvest.md draws the machine and explains every parameter.
@@ -240,7 +240,7 @@ struct HarvestParams {
               "sensor may be unplugged or blocked (0 = never)");
     v.flag("retry_unseen", retry_unseen,
            "a boll gone from the frames but not through the hose is tried again at its remembered place "
-           "(stereo often loses a boll under the camera) until max_attempts, then counted dropped");
+           "(stereo often loses a boll under the camera) until max_attempts, then counted uncertain");
     v.number("frame_settle", frame_settle, 0.0, 5.0, "s",
              "after the rover stops, frames stamped this much later count as fresh");
     v.number("frame_timeout", frame_timeout, 0.1, 30.0, "s", "LOOK waits at most this for a fresh frame");
@@ -390,8 +390,13 @@ struct HarvestStatus {
   uint32_t bolls_attempted = 0;  ///< distinct bolls reached by the nozzle
   uint32_t bolls_picked = 0;   ///< bolls in the hose (hose sensor), or gone from the frames (camera only)
   uint32_t bolls_failed = 0;   ///< bolls given up on after max_attempts, still on the plant
-  uint32_t bolls_dropped = 0;  ///< gone from their place without passing the hose (knocked off)
-  uint32_t bolls_uncertain = 0;  ///< picks neither the hose nor the frames could settle
+  /// Bolls seen to fall: needs positive evidence of the fall, which no shipped sensor gives, so 0.
+  /// (Until the seventh session a boll gone from the frames without a hose count was counted
+  /// here; most were still on the plant, hidden from the stereo: they now count uncertain.)
+  uint32_t bolls_dropped = 0;
+  /// Not picked (no hose count) and where they are unknown: not seen again at their place, or
+  /// no frame showed the place in time.
+  uint32_t bolls_uncertain = 0;
   double distance_travelled = 0.0;  ///< [m] (navigation progress)
   double elapsed = 0.0;        ///< since start [s]
 };
