@@ -158,7 +158,8 @@ class ExtractFrames(unittest.TestCase):
         evaluate = os.path.join(BIN, "evaluate_detection")
         if self.rendered and os.access(evaluate, os.X_OK):
             js = os.path.join(self.tmp, "ev.json")
-            r = subprocess.run([evaluate, "--data", out, "--config", "config/boll_detector.yaml", "--json", js],
+            r = subprocess.run([evaluate, "--data", out, "--config", "config/boll_detector.yaml", "--json", js,
+                                "--sweep", "0.5,0.15,0.95"],
                                cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, universal_newlines=True)
             self.assertEqual(r.returncode, 0, r.stdout)
             with open(js) as f:
@@ -166,6 +167,17 @@ class ExtractFrames(unittest.TestCase):
             self.assertEqual(ev["truths"], total)
             self.assertGreaterEqual(ev["precision"], 0.97, r.stdout)
             self.assertGreaterEqual(ev["recall"], 0.97, r.stdout)
+            # --sweep: the config's own confidence (0.15) gives the headline figures; a higher
+            # confidence keeps a subset of the boxes.
+            sweep = {round(x["threshold"], 2): x for x in ev["sweep"]}
+            self.assertEqual(sorted(sweep), [0.15, 0.5, 0.95])
+            self.assertAlmostEqual(ev["threshold"], 0.15)
+            self.assertEqual(sweep[0.15]["true_positives"], ev["true_positives"])
+            self.assertEqual(sweep[0.15]["false_positives"], ev["false_positives"])
+            self.assertGreaterEqual(sweep[0.15]["true_positives"], sweep[0.5]["true_positives"])
+            self.assertGreaterEqual(sweep[0.5]["true_positives"], sweep[0.95]["true_positives"])
+            self.assertLess(sweep[0.95]["true_positives"] + sweep[0.95]["false_positives"],
+                            ev["true_positives"] + ev["false_positives"], "0.95 keeps fewer boxes")
 
         # A second run of the same bag overwrites its frames instead of adding copies.
         self.run_tool(self.bag, "--out", out, "--every", "2", "--prelabel", "config/boll_detector.yaml")
