@@ -1,7 +1,8 @@
 // harvest: the task-level state machine that picks while it navigates (the paper's Algorithm 1).
 // Core: cotton_rover::task::HarvestMachine (ROS-free); this node only moves messages.
 //
-// Subscribes: manipulator/status, navigation/status, bolls/detections (tracked bolls in
+// Subscribes: manipulator/status, navigation/status, drive/status (the drive bridge alive: a
+//   stale or link-down drive stops the harvest even while navigation is IDLE), bolls/detections (tracked bolls in
 //   manipulator_link), <pose_topic> (localisation alive), /estop (std_msgs/Bool, true = stop).
 // Publishes: manipulator/command (every tick: a move once per new action, else the keep-alive
 //   with vacuum / brush), navigation/command (on change), harvest/state (HarvestState),
@@ -24,6 +25,7 @@
 
 #include "cotton_rover/task/harvest_config.h"
 #include "ros_params.h"
+#include "navigation_conversions.h"
 #include "task_conversions.h"
 
 namespace ct = cotton_rover::task;
@@ -44,6 +46,7 @@ class HarvestNode {
     structure_pub_ = nh.advertise<cotton_rover::StateMachineStructure>("harvest/structure", 1, true);
     subs_.push_back(nh.subscribe("manipulator/status", 20, &HarvestNode::onManipulator, this));
     subs_.push_back(nh.subscribe("navigation/status", 20, &HarvestNode::onNavigation, this));
+    subs_.push_back(nh.subscribe("drive/status", 20, &HarvestNode::onDrive, this));
     subs_.push_back(nh.subscribe("bolls/detections", 5, &HarvestNode::onBolls, this));
     subs_.push_back(nh.subscribe(cfg_.pose_topic, 5, &HarvestNode::onPose, this));
     subs_.push_back(nh.subscribe("/estop", 5, &HarvestNode::onEstop, this));
@@ -117,6 +120,11 @@ class HarvestNode {
   void onNavigation(const NavigationStatus::ConstPtr& m) {
     inputs_.nav = cotton_rover::nodes::fromMsg(*m);
     inputs_.nav.stamp = ros::Time::now().toSec();
+  }
+  void onDrive(const cotton_rover::DriveStatus::ConstPtr& m) {
+    inputs_.drive.valid = true;
+    inputs_.drive.stamp = ros::Time::now().toSec();
+    inputs_.drive.ok = m->link.state == cotton_rover::LinkStatus::STATE_UP && cotton_rover::nodes::driveOk(*m);
   }
   void onBolls(const BollDetectionArray::ConstPtr& m) {
     const double stamp = m->header.stamp.toSec();

@@ -101,6 +101,9 @@ std::string harvestFaultReason(const HarvestContext& c, bool harvesting, uint16_
     return "navigation status stale (" + seconds(c.now - in.nav.stamp) + " s old)";
   if (!std::isfinite(in.nav.progress)) return "navigation progress not finite";
   if (in.nav.state == NavState::kFault && !nav_fault_ok) return "navigation fault";
+  if (in.drive.valid && (!std::isfinite(in.drive.stamp) || c.now - in.drive.stamp > p.input_timeout))
+    return "drive status stale (" + seconds(c.now - in.drive.stamp) + " s old)";
+  if (in.drive.valid && !in.drive.ok) return "drive link down or drive fault";
   if (!in.localization_ok) return "localisation not ok";
   if (!in.detection_ok) return "boll detection not ok";
   // The first frame may come up to detection_timeout after HARVEST started.

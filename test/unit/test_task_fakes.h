@@ -83,6 +83,8 @@ class FakeWorld {
   bool nav_frozen = false;     ///< ignores navigation commands
   double nav_latency = 0.0;    ///< navigation commands take effect this much later [s]
   bool nav_status_on = true;
+  bool drive_status_on = true;  ///< false: the drive bridge is dead (no drive/status)
+  bool drive_ok = true;         ///< false: drive link down or a drive fault
   bool camera_on = true;
   bool detection_ok = true, localization_ok = true;
   std::vector<FakeBoll> bolls;
@@ -134,6 +136,7 @@ class FakeWorld {
       flight_.pop_front();
     }
     if (manip_status_on) manip_stamp_ = t;
+    if (drive_status_on) drive_stamp_ = t;
     if (nav_status_on) {
       nav_stamp_ = t;
       nav_progress_ = s;
@@ -167,6 +170,9 @@ class FakeWorld {
     in.bolls_stamp = delivered_stamp_;
     in.localization_ok = localization_ok;
     in.detection_ok = detection_ok;
+    in.drive.valid = true;
+    in.drive.stamp = drive_stamp_;
+    in.drive.ok = drive_ok;
     return in;
   }
 
@@ -306,7 +312,7 @@ class FakeWorld {
   std::deque<std::pair<double, NavigationRequest>> nav_queue_;
   std::vector<BollTarget> delivered_;
   double delivered_stamp_ = -1e9;
-  double manip_stamp_ = 0.0, nav_stamp_ = 0.0, nav_progress_ = 0.0;
+  double manip_stamp_ = 0.0, nav_stamp_ = 0.0, nav_progress_ = 0.0, drive_stamp_ = 0.0;
   NavState nav_state_ = NavState::kIdle;
 };
 

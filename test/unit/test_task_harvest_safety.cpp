@@ -225,8 +225,30 @@ INSTANTIATE_TEST_SUITE_P(
         FaultCase{"detection_not_ok", [](FakeWorld& w) { w.detection_ok = false; },
                   [](FakeWorld& w) { w.detection_ok = true; }, "boll detection not ok"},
         FaultCase{"localisation_not_ok", [](FakeWorld& w) { w.localization_ok = false; },
-                  [](FakeWorld& w) { w.localization_ok = true; }, "localisation not ok"}),
+                  [](FakeWorld& w) { w.localization_ok = true; }, "localisation not ok"},
+        FaultCase{"drive_stale", [](FakeWorld& w) { w.drive_status_on = false; },
+                  [](FakeWorld& w) { w.drive_status_on = true; }, "drive status stale"},
+        FaultCase{"drive_not_ok", [](FakeWorld& w) { w.drive_ok = false; }, [](FakeWorld& w) { w.drive_ok = true; },
+                  "drive link down"}),
     [](const ::testing::TestParamInfo<FaultCase>& i) { return std::string(i.param.name); });
+
+TEST(TaskHarvestSafety, ADeadDriveBridgeStopsAPickWhileNavigationIsIdle) {
+  // Navigation only faults on a silent drive while it is active; a pick at a standstill right
+  // after a (re)start has navigation IDLE (faults_sim: the drive bridge killed there went
+  // unnoticed, the arm and vacuum ran on).
+  FakeWorldParams wp;
+  wp.path_length = 3.0;
+  Loop l(HarvestParams(), wp);
+  homedAt(l.world, 0.6);
+  l.world.bolls = {boll(1, 0.0, 0.35, 0.60)};
+  l.startHarvest();
+  ASSERT_TRUE(l.runUntilState("HARVEST/PICK", 10.0));
+  ASSERT_EQ(l.world.nav, NavState::kIdle) << "the boll was level: no FOLLOW before the pick";
+  l.world.drive_status_on = false;
+  ASSERT_TRUE(l.runUntilState("FAULT", 2.0)) << l.last.status.state;
+  EXPECT_NE(l.last.status.fault.find("drive status stale"), std::string::npos) << l.last.status.fault;
+  expectSafeArm(l);
+}
 
 TEST(TaskHarvestSafety, NavigationFaultIsClearedByTheResetsStop) {
   FakeWorldParams wp;

@@ -323,10 +323,21 @@ struct BollTarget {
 
 /// Everything update() reads.  `bolls` is the newest frame (repeat it until a newer one
 /// arrives: a frame counts once, by its stamp).
+/// cotton_rover/DriveStatus, as much as the task needs: the drive bridge alive and its link up.
+/// Navigation faults on a silent drive only while it is active; the harvest checks it itself, so
+/// that a drive bridge dying while navigation is IDLE (the arm picking at a standstill) stops
+/// the harvest too.  Not checked before the first status (valid).
+struct DriveInput {
+  bool valid = false;
+  double stamp = -std::numeric_limits<double>::infinity();  ///< arrival time [s]
+  bool ok = false;  ///< link up and no drive fault but the watchdog's
+};
+
 struct HarvestInputs {
   double now = 0.0;  ///< [s]
   ManipulatorInput manip;
   NavigationInput nav;
+  DriveInput drive;
   std::vector<BollTarget> bolls;
   double bolls_stamp = -std::numeric_limits<double>::infinity();  ///< frame capture time [s]
   bool localization_ok = true;
