@@ -189,11 +189,11 @@ int main(int argc, char** argv) {
            cfg.perception.detector.model_cfg.c_str(), cfg.perception.detector.model_weights.c_str(),
            cfg.perception.detector.confidence_threshold, backend.c_str(), cfg.target_frame.c_str(),
            cfg.odom_frame.c_str());
-  if (backend.find("not available") != std::string::npos)
-    ROS_WARN("boll_detector: %s", backend.c_str());
+  const bool cpu_fallback = backend.find("not available") != std::string::npos;  // CUDA asked, not built
+  if (cpu_fallback) ROS_WARN("boll_detector: %s", backend.c_str());
   // The field config's fused passes are meant for a GPU: on a CPU they take seconds a frame.
   const size_t passes = perception->detector()->passes().size();
-  if (passes > 1 && (cfg.perception.detector.target == "cpu" || backend.find("not available") != std::string::npos))
+  if (passes > 1 && (cfg.perception.detector.target == "cpu" || cpu_fallback))
     ROS_WARN("boll_detector: %zu passes a frame (%s) on the CPU: expect seconds per frame with the field model "
              "(2.8 s on one core of a 2-core x86 machine); without CUDA run config/boll_detector.yaml (the fast "
              "model) or set detector/flip_pass false and detector/extra_input_widths [] "

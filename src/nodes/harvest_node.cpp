@@ -24,8 +24,8 @@
 #include <string>
 
 #include "cotton_rover/task/harvest_config.h"
-#include "ros_params.h"
 #include "navigation_conversions.h"
+#include "ros_params.h"
 #include "task_conversions.h"
 
 namespace ct = cotton_rover::task;
