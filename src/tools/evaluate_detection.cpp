@@ -76,7 +76,8 @@ int usage(const std::string& error) {
   std::cerr
       << "usage: evaluate_detection --images DIR [--labels DIR] | --data DIR  [--ignore DIR|none]\n"
          "           [--config YAML] [--model PREFIX] [--threshold T] [--nms T] [--iou T]\n"
-         "           [--classes LIST] [--save DIR] [--sweep T1,T2,..] [--json OUT] [--threads N]\n"
+         "           [--classes LIST] [--save DIR] [--detections DIR] [--sweep T1,T2,..]\n"
+         "           [--json OUT] [--threads N]\n"
          "       evaluate_detection --stereo [--scenario YAML] [--frames N] [--seed S]\n"
          "           [--model PREFIX] [--config YAML] [--boxes detector|labels|visible]\n"
          "           [--boll-radius R] [--json OUT] [--threads N] [--verbose] [--debug-dir DIR]\n"
@@ -94,6 +95,8 @@ int usage(const std::string& error) {
          "  beside the labels directory when it exists (render_dataset), none = strict.\n"
          "  --save DIR: DIR/<stem>.jpg per image: detections green with score, labels blue,\n"
          "  labels of classes not evaluated grey dashed, difficult boxes yellow.\n"
+         "  --detections DIR: DIR/<stem>.txt per image: every detection down to confidence 0.005\n"
+         "  (the floor mAP needs), one line \"class cx cy w h score\" (YOLO, normalised).\n"
          "  --sweep 0.2,0.25,..: also precision / recall at these confidences, from the same\n"
          "  detections (one run; JSON \"sweep\": threshold, precision, recall, TP, FP).\n";
   return 2;
@@ -362,6 +365,7 @@ int main(int argc, char** argv) {
       else if (a == "--labels") ok = value(o.labels);
       else if (a == "--data") ok = value(o.data);
       else if (a == "--save") ok = value(o.save_dir);
+      else if (a == "--detections") ok = value(o.detections_dir);
       else if (a == "--classes") ok = value(o.classes);
       else if (a == "--ignore") ok = value(o.ignore);
       else if (a == "--model") ok = value(o.model);

@@ -14,6 +14,7 @@ namespace tools {
 struct EvalOptions {
   std::string images, labels, ignore, data, model, config = "config/boll_detector.yaml", json, debug_dir;
   std::string save_dir, classes;
+  std::string detections_dir;  ///< --detections: per image YOLO txt of the detections (down to 0.005), with their scores
   std::vector<double> sweep;  ///< --sweep: further confidence thresholds reported from the same run
   std::string scenario = "config/scenarios/paper_picking.yaml", boxes = "detector";
   double threshold = NAN, nms = NAN, iou = 0.5, boll_radius = NAN;

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -149,6 +151,20 @@ cv::Mat drawEvaluation(const cv::Mat& image, const ImageDetections& im, const st
   return out;
 }
 
+// One image's detections as YOLO txt with the score: "class cx cy w h score", normalised.
+bool writeDetections(const std::string& path, const std::vector<perception::Detection>& detections, cv::Size size) {
+  std::ofstream f(path);
+  if (!f) return false;
+  char line[160];
+  for (const auto& d : detections) {
+    std::snprintf(line, sizeof line, "%d %.6f %.6f %.6f %.6f %.5f\n", d.class_id,
+                  (d.box.x + d.box.width / 2) / size.width, (d.box.y + d.box.height / 2) / size.height,
+                  d.box.width / size.width, d.box.height / size.height, d.confidence);
+    f << line;
+  }
+  return static_cast<bool>(f);
+}
+
 std::string jsonClass(const ClassMetrics& c, const std::string& name) {
   std::ostringstream s;
   s << "{\"name\": " << jsonString(name) << ", \"truths\": " << c.truths << ", \"detections\": " << c.detections
@@ -238,6 +254,10 @@ int runImages(const EvalOptions& o) {
     std::cerr << "evaluate_detection: cannot create " << o.save_dir << "\n";
     return 1;
   }
+  if (!o.detections_dir.empty() && !makeDirs(o.detections_dir)) {
+    std::cerr << "evaluate_detection: cannot create " << o.detections_dir << "\n";
+    return 1;
+  }
 
   std::vector<ImageDetections> all;
   LabelStats labels, ignore_stats;
@@ -267,6 +287,8 @@ int runImages(const EvalOptions& o) {
       if (cv::imwrite(o.save_dir + "/" + stem + ".jpg", drawn, {cv::IMWRITE_JPEG_QUALITY, 90})) ++saved;
       else std::cerr << "evaluate_detection: cannot write " << o.save_dir << "/" << stem << ".jpg\n";
     }
+    if (!o.detections_dir.empty() && !writeDetections(o.detections_dir + "/" + stem + ".txt", im.detections, img.size()))
+      std::cerr << "evaluate_detection: cannot write " << o.detections_dir << "/" << stem << ".txt\n";
     all.push_back(std::move(im));
   }
   const DetectionMetrics m = evaluateDetections(all, opt);

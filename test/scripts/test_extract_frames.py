@@ -158,8 +158,9 @@ class ExtractFrames(unittest.TestCase):
         evaluate = os.path.join(BIN, "evaluate_detection")
         if self.rendered and os.access(evaluate, os.X_OK):
             js = os.path.join(self.tmp, "ev.json")
+            dets = os.path.join(self.tmp, "dets")
             r = subprocess.run([evaluate, "--data", out, "--config", "config/boll_detector.yaml", "--json", js,
-                                "--sweep", "0.5,0.15,0.95"],
+                                "--sweep", "0.5,0.15,0.95", "--detections", dets],
                                cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, universal_newlines=True)
             self.assertEqual(r.returncode, 0, r.stdout)
             with open(js) as f:
@@ -178,6 +179,20 @@ class ExtractFrames(unittest.TestCase):
             self.assertGreaterEqual(sweep[0.5]["true_positives"], sweep[0.95]["true_positives"])
             self.assertLess(sweep[0.95]["true_positives"] + sweep[0.95]["false_positives"],
                             ev["true_positives"] + ev["false_positives"], "0.95 keeps fewer boxes")
+            # --detections: one YOLO line with its score per detection, down to confidence 0.005
+            # (the mAP's floor), for every image; those at 0.15 are the evaluated ones.
+            stems = sorted(os.path.splitext(n)[0] for n in os.listdir(os.path.join(out, "images")))
+            self.assertEqual(sorted(os.path.splitext(n)[0] for n in os.listdir(dets)), stems)
+            rows = []
+            for n in os.listdir(dets):
+                with open(os.path.join(dets, n)) as f:
+                    rows += [[float(v) for v in line.split()] for line in f if line.strip()]
+            self.assertEqual(sum(1 for row in rows if row[5] >= 0.15), ev["true_positives"] + ev["false_positives"])
+            self.assertGreater(len(rows), ev["true_positives"] + ev["false_positives"], "weaker boxes too")
+            for row in rows:
+                self.assertEqual(len(row), 6, row)
+                self.assertTrue(all(0.0 <= v <= 1.0 for v in row[1:5]), row)
+                self.assertGreaterEqual(row[5], 0.005 - 1e-5, row)
 
         # A second run of the same bag overwrites its frames instead of adding copies.
         self.run_tool(self.bag, "--out", out, "--every", "2", "--prelabel", "config/boll_detector.yaml")
