@@ -18,7 +18,8 @@ detector:
   flip_pass: false  # test-time augmentation: also run the horizontally mirrored frame (at every input size) and fuse the passes (a box's score is the mean over the passes, 0 for a pass that missed it); each pass costs a forward pass [bool] default false
   extra_input_widths: []  # test-time augmentation: further passes at these input widths, multiples of 32 (the height scaled alike, rounded to a multiple of 32); empty = none [px] default [], range [32, 4096]
   fusion_iou: 0.55  # with several passes: boxes of two passes overlapping at least this are one object [1] default 0.55, range [0.05, 1]
-  box_voting_iou: 0.0  # 0 = off; else each box kept by NMS becomes the score-weighted mean of the candidate boxes (down to a score of 0.05; 0.01 with several passes) overlapping it at least this much [1] default 0, range [0, 1]
+  fusion_power: 1.0  # with several passes: exponent of the power mean that fuses the passes' scores, (sum of score^p / passes)^(1/p), 0 for a pass that missed the box; 1 = arithmetic mean, lower = passes that disagree (one sure, one doubtful) score less than their mean [1] default 1, range [0.1, 1]
+  box_voting_iou: 0.0  # 0 = off; else each box kept by NMS becomes the score-weighted mean of the candidate boxes (down to a score of 0.005) overlapping it at least this much [1] default 0, range [0, 1]
 stereo:
   method: sgbm  # semi-global matching of the box's rows (robust to partial occlusion) or ZNCC template matching [sgbm|zncc] default sgbm
   min_disparity: 30  # smallest disparity searched (farthest boll: f B / d) [px] default 30, range [1, 1000]

@@ -55,10 +55,10 @@ DetectorParams resolveModelPaths(const DetectorParams& params, const std::string
 
 namespace {
 
-// [1] with several passes, each keeps boxes down to this score for the fusion.
-constexpr double kPassFloor = 0.01;
-// With box voting, candidates down to this score vote on the boxes they overlap.
-constexpr double kVoteFloor = 0.05;
+// [1] The weakest box kept for the fusion of several passes (each pass keeps its boxes down to
+// this score) and for box voting (candidates down to it vote), whatever the confidence asked
+// for: evaluate_detection runs at this floor and filters, so its figures are the node's.
+constexpr double kWeakFloor = 0.005;
 
 void requireReadable(const std::string& path, const char* what) {
   std::ifstream in(path, std::ios::binary);
@@ -182,6 +182,11 @@ std::string Detector::passesDescription() const {
     for (size_t i = 0; i < passes_.size(); ++i)
       text += (i ? ", " : " ") + std::to_string(passes_[i].input.width) + "x" +
               std::to_string(passes_[i].input.height) + (passes_[i].mirrored ? " mirrored" : "");
+    if (params_.fusion_power != 1.0) {
+      char buf[48];
+      std::snprintf(buf, sizeof buf, " (scores: power mean, exponent %.2f)", params_.fusion_power);
+      text += buf;
+    }
   }
   if (params_.box_voting_iou > 0.0) {
     char buf[48];
@@ -226,10 +231,11 @@ std::vector<Detection> Detector::detect(const cv::Mat& bgr) {
 std::vector<Detection> Detector::detect(const cv::Mat& bgr, double confidence_threshold) {
   if (passes_.size() == 1) return detectPass(bgr, passes_.front(), confidence_threshold);
   // Each pass keeps its weak boxes too: a box another pass is sure of gets their mean.
-  const double pass_floor = std::min(confidence_threshold, kPassFloor);
+  const double pass_floor = std::min(confidence_threshold, kWeakFloor);
   std::vector<std::vector<Detection>> per_pass;
   for (const Pass& pass : passes_) per_pass.push_back(detectPass(bgr, pass, pass_floor));
-  return fusePasses(per_pass, params_.nms_threshold, params_.fusion_iou, confidence_threshold);
+  return fusePasses(per_pass, params_.nms_threshold, params_.fusion_iou, confidence_threshold,
+                    params_.fusion_power);
 }
 
 std::vector<Detection> Detector::detectPass(const cv::Mat& frame, const Pass& pass,
@@ -241,7 +247,7 @@ std::vector<Detection> Detector::detectPass(const cv::Mat& frame, const Pass& pa
   const std::vector<cv::Mat> outs = forward(bgr, pass.input, &lb);
   std::vector<Detection> candidates;
   const bool voting = params_.box_voting_iou > 0.0;
-  const double candidate_floor = voting ? std::min(confidence_threshold, kVoteFloor) : confidence_threshold;
+  const double candidate_floor = voting ? std::min(confidence_threshold, kWeakFloor) : confidence_threshold;
   const double nw = pass.input.width, nh = pass.input.height;
   for (const cv::Mat& out : outs) {
     if (out.dims != 2 || out.type() != CV_32F || out.cols < 6) continue;

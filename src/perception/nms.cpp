@@ -99,8 +99,9 @@ std::vector<Detection> voteBoxes(const std::vector<Detection>& kept, const std::
 }
 
 std::vector<Detection> fusePasses(const std::vector<std::vector<Detection>>& passes, double nms_iou,
-                                  double match_iou, double confidence_threshold) {
+                                  double match_iou, double confidence_threshold, double power) {
   if (passes.empty()) return {};
+  if (!(power > 0.0) || !std::isfinite(power)) power = 1.0;
   std::vector<Detection> all;
   std::vector<size_t> pass_of;
   for (size_t p = 0; p < passes.size(); ++p)
@@ -116,15 +117,19 @@ std::vector<Detection> fusePasses(const std::vector<std::vector<Detection>>& pas
   std::vector<Detection> fused;
   for (const int k : nmsIndices(boxes, scores, classes, nms_iou)) {
     WeightedBox object;
+    double powered = 0.0;  // sum over the passes of score^power (a pass without a box adds 0)
     for (size_t p = 0; p < passes.size(); ++p) {
       int best = -1;
       for (size_t j = 0; j < all.size(); ++j)
         if (pass_of[j] == p && classes[j] == classes[k] && iou(boxes[j], boxes[k]) >= match_iou &&
             (best < 0 || scores[j] > scores[best]))
           best = static_cast<int>(j);
-      if (best >= 0) object.add(boxes[best], scores[best]);
+      if (best >= 0 && scores[best] > 0.0f) {
+        object.add(boxes[best], scores[best]);
+        powered += std::pow(static_cast<double>(scores[best]), power);
+      }
     }
-    const double score = object.sum / n;
+    const double score = power == 1.0 ? object.sum / n : std::pow(powered / n, 1.0 / power);
     if (!(object.sum > 0.0) || score < confidence_threshold) continue;
     fused.push_back({object.mean(), static_cast<float>(std::min(1.0, score)), classes[k]});
   }

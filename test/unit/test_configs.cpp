@@ -152,7 +152,7 @@ TEST(Configs, FieldDetectorConfigDiffersOnlyInModelAndOperatingPoint) {
   // input size, test-time augmentation) differ.
   const std::set<std::string> model_keys{"model_cfg",  "model_weights", "class_names", "confidence_threshold",
                                          "input_width", "input_height", "flip_pass", "extra_input_widths",
-                                         "fusion_iou",  "box_voting_iou", "nms_threshold"};
+                                         "fusion_iou",  "fusion_power", "box_voting_iou", "nms_threshold"};
   const auto fast = valueLines("boll_detector.yaml", model_keys);
   const auto field = valueLines("boll_detector_field.yaml", model_keys);
   ASSERT_GT(fast.size(), 30u);

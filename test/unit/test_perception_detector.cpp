@@ -239,6 +239,17 @@ TEST(Detector, MirroredPassFindsTheSameBollInTheFramesPixels) {
   p.box_voting_iou = 0.5;  // the tools print the conditions of every figure: voting among them
   EXPECT_EQ(Detector(p).passesDescription(),
             "4 passes fused: 64x32, 64x32 mirrored, 128x64, 128x64 mirrored, box voting at IoU 0.50");
+  p.fusion_power = 0.5;
+  EXPECT_EQ(Detector(p).passesDescription(),
+            "4 passes fused: 64x32, 64x32 mirrored, 128x64, 128x64 mirrored (scores: power mean, "
+            "exponent 0.50), box voting at IoU 0.50");
+  // The white pixel both passes of one size see at one score keeps it under the power mean too.
+  DetectorParams flip_only = p;
+  flip_only.extra_input_widths.clear();
+  const auto powered = Detector(flip_only).detect(frame);
+  ASSERT_EQ(powered.size(), 1u);
+  EXPECT_NEAR(powered[0].confidence, white, 1e-4);
   p.extra_input_widths = {100};
-  EXPECT_EQ(p.validate().size(), 1u);
+  p.fusion_power = 0.0;
+  EXPECT_EQ(p.validate().size(), 2u);
 }

@@ -64,6 +64,34 @@ TEST(Nms, FusedPassesAverageScoresAndBoxes) {
   EXPECT_TRUE(fusePasses({{}, {}}, 0.3, 0.55, 0.1).empty());
 }
 
+TEST(Nms, FusedPassesPowerMeanPenalisesDisagreement) {
+  // Three passes: boll 1 seen at 0.81 / 0.49 / 0.25 (disagreeing), boll 2 at 0.5 by every pass.
+  // At exponent 1 both score their mean; at 0.5 boll 1 scores ((0.9 + 0.7 + 0.5) / 3)^2 = 0.49,
+  // under boll 2's unchanged 0.5, and a box only one pass sees far less than a third.
+  const cv::Rect2d b1(10, 10, 40, 40), b2(200, 10, 40, 40), b3(400, 10, 40, 40);
+  const std::vector<Detection> a{{b1, 0.81f, 0}, {b2, 0.5f, 0}, {b3, 0.64f, 0}};
+  const std::vector<Detection> b{{b1, 0.49f, 0}, {b2, 0.5f, 0}};
+  const std::vector<Detection> c{{b1, 0.25f, 0}, {b2, 0.5f, 0}};
+  const auto mean = fusePasses({a, b, c}, 0.3, 0.55, 0.0, 1.0);
+  ASSERT_EQ(mean.size(), 3u);
+  EXPECT_NEAR(mean[0].confidence, (0.81 + 0.49 + 0.25) / 3, 1e-6);
+  EXPECT_NEAR(mean[0].box.x, 10.0, 1e-6);
+  EXPECT_NEAR(mean[1].confidence, 0.5, 1e-6);
+  EXPECT_NEAR(mean[2].confidence, 0.64 / 3, 1e-6);
+  const auto root = fusePasses({a, b, c}, 0.3, 0.55, 0.0, 0.5);
+  ASSERT_EQ(root.size(), 3u);
+  EXPECT_NEAR(root[0].confidence, 0.5, 1e-6);  // boll 2 now first
+  EXPECT_NEAR(root[0].box.x, 200.0, 1e-6);
+  EXPECT_NEAR(root[1].confidence, 0.49, 1e-6);
+  EXPECT_NEAR(root[1].box.x, 10.0, 1e-6);       // the box is still the score-weighted mean
+  EXPECT_NEAR(root[2].confidence, 0.64 / 9, 1e-6);  // (0.8 / 3)^2
+  // The threshold applies to the fused score; a bad exponent is the arithmetic mean.
+  EXPECT_EQ(fusePasses({a, b, c}, 0.3, 0.55, 0.495, 0.5).size(), 1u);
+  const auto bad = fusePasses({a, b, c}, 0.3, 0.55, 0.0, std::nan(""));
+  ASSERT_EQ(bad.size(), 3u);
+  EXPECT_NEAR(bad[0].confidence, mean[0].confidence, 1e-6);
+}
+
 TEST(Nms, BoxVotingAveragesTheOverlappingCandidates) {
   // A kept box at 0.8 and two weaker guesses of the same boll, one shifted 10 px right (IoU 0.6),
   // one 30 px right (IoU 0.14: another boll's, it must not vote), and a class-1 box that must not.

@@ -37,6 +37,7 @@ struct DetectorParams {
   bool flip_pass = false;             ///< also run the mirrored frame and fuse (fusePasses)
   std::vector<double> extra_input_widths;  ///< [px] further passes at these input widths
   double fusion_iou = 0.55;           ///< IoU at which boxes of two passes are one object
+  double fusion_power = 1.0;          ///< exponent of the power mean of the passes' scores (fusePasses)
   double box_voting_iou = 0.0;        ///< 0 = off; else kept boxes are voted (voteBoxes) at this IoU
 
   template <class V>
@@ -72,9 +73,12 @@ struct DetectorParams {
     v.number("fusion_iou", fusion_iou, 0.05, 1.0, "1",
              "with several passes: boxes of two passes overlapping at least this are one object "
              "(its score is the mean over the passes, 0 for a pass that missed it)");
+    v.number("fusion_power", fusion_power, 0.1, 1.0, "1",
+             "with several passes: exponent of the power mean that fuses the passes' scores; "
+             "1 = arithmetic mean, lower = passes that disagree score less than their mean");
     v.number("box_voting_iou", box_voting_iou, 0.0, 1.0, "1",
              "0 = off; else each box kept by NMS becomes the score-weighted mean of the candidate "
-             "boxes (down to a score of 0.05; 0.01 with several passes) overlapping it at least this much");
+             "boxes (down to a score of 0.005) overlapping it at least this much");
   }
   /// Range checks, plus input sizes that are multiples of 32 and whole class ids.
   std::vector<std::string> validate() const;

@@ -38,13 +38,17 @@ std::vector<Detection> voteBoxes(const std::vector<Detection>& kept, const std::
 
 /// Fuses the detections of several passes over one frame (test-time augmentation: a mirrored
 /// frame, other input sizes), each already suppressed and in frame pixels.  The union is
-/// suppressed at `nms_iou`; each kept box becomes one object whose confidence is the mean over
-/// the passes of that pass's best same-class box overlapping it with IoU >= `match_iou` (0 for a
-/// pass without one) and whose box is the confidence-weighted mean of those boxes.  An object
-/// every pass sees keeps its score; one that a single pass of n sees gets 1/n of it.  Returns
-/// the objects scoring at least `confidence_threshold`, suppressed again, best first.
+/// suppressed at `nms_iou`; each kept box becomes one object whose confidence is the power mean
+/// (exponent `power`) over the passes of that pass's best same-class box overlapping it with IoU
+/// >= `match_iou` (0 for a pass without one), (sum_p s_p^power / n)^(1/power), and whose box is
+/// the confidence-weighted mean of those boxes.  power 1 is the arithmetic mean: an object every
+/// pass sees at one score keeps it, one that a single pass of n sees gets 1/n of it.  A power
+/// below 1 leans towards the lowest score: passes that disagree (one sure, one doubtful) give
+/// less than their mean, so a box only some passes believe costs more.  Returns the objects
+/// scoring at least `confidence_threshold`, suppressed again, best first.  `power` <= 0 or not
+/// finite is taken as 1.
 std::vector<Detection> fusePasses(const std::vector<std::vector<Detection>>& passes, double nms_iou,
-                                  double match_iou, double confidence_threshold);
+                                  double match_iou, double confidence_threshold, double power = 1.0);
 
 }  // namespace perception
 }  // namespace cotton_rover
