@@ -63,11 +63,25 @@ Letterbox computeResize(cv::Size image, cv::Size net, const std::string& mode) {
 
 cv::Mat applyLetterbox(const cv::Mat& bgr, const Letterbox& lb) {
   if (bgr.empty() || !lb.valid() || bgr.size() != lb.image) return cv::Mat();
-  const bool shrink = lb.resized.width < bgr.cols || lb.resized.height < bgr.rows;
-  const int interp = shrink ? cv::INTER_AREA : cv::INTER_LINEAR;
+  // Area interpolation costs in proportion to the source and is slow at a ratio that is not a
+  // whole number (~6 ms for 1280x720 -> 626x352 on one core): while the target is at most half
+  // the size, halve exactly (OpenCV's fast 2x2 averaging), then take the remaining shrink of
+  // less than 2x bilinearly (1 ms; within ~1 grey level of the direct area resize).
+  cv::Mat src = bgr;
+  bool was_halved = false;
+  while (lb.resized.width * 2 <= src.cols && lb.resized.height * 2 <= src.rows && src.cols % 2 == 0 &&
+         src.rows % 2 == 0) {
+    cv::Mat halved;
+    cv::resize(src, halved, cv::Size(src.cols / 2, src.rows / 2), 0, 0, cv::INTER_AREA);
+    src = halved;
+    was_halved = true;
+  }
+  const bool shrink = lb.resized.width < src.cols || lb.resized.height < src.rows;
+  const int interp = shrink && !was_halved ? cv::INTER_AREA : cv::INTER_LINEAR;
   cv::Mat resized;
   if (lb.resized == bgr.size()) resized = bgr;
-  else cv::resize(bgr, resized, lb.resized, 0, 0, interp);
+  else if (lb.resized == src.size()) resized = src;
+  else cv::resize(src, resized, lb.resized, 0, 0, interp);
   if (lb.stretch || lb.resized == lb.net) return resized.data == bgr.data ? bgr.clone() : resized;
   cv::Mat out(lb.net, bgr.type(), cv::Scalar::all(127));
   resized.copyTo(out(cv::Rect(static_cast<int>(lb.pad_x), static_cast<int>(lb.pad_y),

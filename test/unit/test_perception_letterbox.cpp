@@ -69,6 +69,32 @@ TEST(Letterbox, PaddingIsGreyAndBadInputGivesEmpty) {
   EXPECT_FALSE(computeLetterbox(cv::Size(0, 720), cv::Size(416, 416)).valid());
 }
 
+TEST(Letterbox, LargeShrinkMatchesTheDirectAreaResize) {
+  // 1280x720 into the fast model's 640x352 (scale 0.489): halved exactly, then bilinear.  The
+  // picture must stay the area-resized one: textured noise and a sharp-edged white square
+  // (a boll's lint against leaves), within ~1 grey level on average, a few at the edges.
+  cv::Mat frame(720, 1280, CV_8UC3);
+  cv::RNG rng(7);
+  rng.fill(frame, cv::RNG::UNIFORM, cv::Scalar::all(40), cv::Scalar::all(140));
+  cv::GaussianBlur(frame, frame, cv::Size(5, 5), 1.5);
+  cv::rectangle(frame, cv::Rect(600, 300, 61, 61), cv::Scalar::all(250), cv::FILLED);
+  const Letterbox lb = computeLetterbox(frame.size(), cv::Size(640, 352));
+  ASSERT_EQ(lb.resized, cv::Size(626, 352));
+  const cv::Mat net = applyLetterbox(frame, lb);
+  ASSERT_EQ(net.size(), cv::Size(640, 352));
+  cv::Mat direct;
+  cv::resize(frame, direct, lb.resized, 0, 0, cv::INTER_AREA);
+  const cv::Mat image = net(cv::Rect(static_cast<int>(lb.pad_x), static_cast<int>(lb.pad_y), 626, 352));
+  cv::Mat diff;
+  cv::absdiff(image, direct, diff);
+  const cv::Scalar mean = cv::mean(diff);
+  EXPECT_LT((mean[0] + mean[1] + mean[2]) / 3.0, 1.5);
+  double worst = 0.0;
+  cv::minMaxLoc(diff.reshape(1), nullptr, &worst);
+  EXPECT_LT(worst, 60.0);
+  EXPECT_EQ(net.at<cv::Vec3b>(10, 2), cv::Vec3b(127, 127, 127));  // left padding
+}
+
 TEST(Letterbox, BollAtTheFrameEdgeStaysRoundWhereStretchSquashesIt) {
   // A white disc (a boll, 60 px) near the right edge of a wide frame.
   cv::Mat frame(720, 1280, CV_8UC3, cv::Scalar(60, 90, 120));
