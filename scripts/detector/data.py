@@ -3,8 +3,9 @@
 "class cx cy w h share labelled" for every open boll, see soft_target()) and the letterbox of the
 C++ Detector
 (perception/letterbox.cpp): uniform scale = min(net_w / w, net_h / h), resized size rounded,
-whole-pixel centred padding with grey 127, INTER_AREA when shrinking (exact halvings first while
-the target is at most half the size, the rest then INTER_LINEAR), INTER_LINEAR otherwise.
+whole-pixel centred padding with grey 127, INTER_AREA when shrinking (halvings first while
+the target is at most half the size, a remaining shrink of at most 4/3 then INTER_LINEAR),
+INTER_LINEAR otherwise.
 """
 
 import math
@@ -54,15 +55,16 @@ def letterbox(bgr, net_w, net_h):
         resized = bgr
     else:
         src, halved = bgr, False
-        while g.rw * 2 <= src.shape[1] and g.rh * 2 <= src.shape[0] and src.shape[1] % 2 == 0 and src.shape[0] % 2 == 0:
+        while g.rw * 2 <= src.shape[1] and g.rh * 2 <= src.shape[0]:
             src = cv2.resize(src, (src.shape[1] // 2, src.shape[0] // 2), interpolation=cv2.INTER_AREA)
             halved = True
         shrink = g.rw < src.shape[1] or g.rh < src.shape[0]
+        mild = halved and g.rw * 4 >= src.shape[1] * 3 and g.rh * 4 >= src.shape[0] * 3
         if (g.rw, g.rh) == (src.shape[1], src.shape[0]):
             resized = src
         else:
             resized = cv2.resize(src, (g.rw, g.rh),
-                                 interpolation=cv2.INTER_AREA if shrink and not halved else cv2.INTER_LINEAR)
+                                 interpolation=cv2.INTER_AREA if shrink and not mild else cv2.INTER_LINEAR)
     if (g.rw, g.rh) == (net_w, net_h):
         return np.ascontiguousarray(resized), g
     out = np.full((net_h, net_w) + bgr.shape[2:], PAD_VALUE, dtype=bgr.dtype)

@@ -65,19 +65,20 @@ cv::Mat applyLetterbox(const cv::Mat& bgr, const Letterbox& lb) {
   if (bgr.empty() || !lb.valid() || bgr.size() != lb.image) return cv::Mat();
   // Area interpolation costs in proportion to the source and is slow at a ratio that is not a
   // whole number (~6 ms for 1280x720 -> 626x352 on one core): while the target is at most half
-  // the size, halve exactly (OpenCV's fast 2x2 averaging), then take the remaining shrink of
-  // less than 2x bilinearly (1 ms; within ~1 grey level of the direct area resize).
+  // the size, halve (by area: OpenCV's fast 2x2 averaging when the size is even); a remaining
+  // shrink of at most 4/3 is then bilinear (1 ms; within ~1 grey level of the direct area
+  // resize), a larger one by area as before.
   cv::Mat src = bgr;
   bool was_halved = false;
-  while (lb.resized.width * 2 <= src.cols && lb.resized.height * 2 <= src.rows && src.cols % 2 == 0 &&
-         src.rows % 2 == 0) {
+  while (lb.resized.width * 2 <= src.cols && lb.resized.height * 2 <= src.rows) {
     cv::Mat halved;
     cv::resize(src, halved, cv::Size(src.cols / 2, src.rows / 2), 0, 0, cv::INTER_AREA);
     src = halved;
     was_halved = true;
   }
   const bool shrink = lb.resized.width < src.cols || lb.resized.height < src.rows;
-  const int interp = shrink && !was_halved ? cv::INTER_AREA : cv::INTER_LINEAR;
+  const bool mild = was_halved && lb.resized.width * 4 >= src.cols * 3 && lb.resized.height * 4 >= src.rows * 3;
+  const int interp = shrink && !mild ? cv::INTER_AREA : cv::INTER_LINEAR;
   cv::Mat resized;
   if (lb.resized == bgr.size()) resized = bgr;
   else if (lb.resized == src.size()) resized = src;
