@@ -72,7 +72,8 @@ struct DetectorParams {
               "the height scaled alike, rounded to a multiple of 32); empty = none");
     v.number("fusion_iou", fusion_iou, 0.05, 1.0, "1",
              "with several passes: boxes of two passes overlapping at least this are one object "
-             "(its score is the mean over the passes, 0 for a pass that missed it)");
+             "(its score is the mean over the passes, or their power mean with fusion_power < 1; 0 "
+             "for a pass that missed it)");
     v.number("fusion_power", fusion_power, 0.1, 1.0, "1",
              "with several passes: exponent of the power mean that fuses the passes' scores; "
              "1 = arithmetic mean, lower = passes that disagree score less than their mean");
