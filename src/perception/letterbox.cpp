@@ -80,8 +80,7 @@ cv::Mat applyLetterbox(const cv::Mat& bgr, const Letterbox& lb) {
   const bool mild = was_halved && lb.resized.width * 4 >= src.cols * 3 && lb.resized.height * 4 >= src.rows * 3;
   const int interp = shrink && !mild ? cv::INTER_AREA : cv::INTER_LINEAR;
   cv::Mat resized;
-  if (lb.resized == bgr.size()) resized = bgr;
-  else if (lb.resized == src.size()) resized = src;
+  if (lb.resized == src.size()) resized = src;  // src is bgr itself when nothing was halved
   else cv::resize(src, resized, lb.resized, 0, 0, interp);
   if (lb.stretch || lb.resized == lb.net) return resized.data == bgr.data ? bgr.clone() : resized;
   cv::Mat out(lb.net, bgr.type(), cv::Scalar::all(127));

@@ -129,7 +129,7 @@ std::vector<Detection> fusePasses(const std::vector<std::vector<Detection>>& pas
         powered += std::pow(static_cast<double>(scores[best]), power);
       }
     }
-    const double score = power == 1.0 ? object.sum / n : std::pow(powered / n, 1.0 / power);
+    const double score = std::pow(powered / n, 1.0 / power);  // power 1: exactly object.sum / n
     if (!(object.sum > 0.0) || score < confidence_threshold) continue;
     fused.push_back({object.mean(), static_cast<float>(std::min(1.0, score)), classes[k]});
   }

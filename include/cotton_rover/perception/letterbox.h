@@ -36,7 +36,8 @@ Letterbox computeResize(cv::Size image, cv::Size net, const std::string& mode);
 
 /// The network input image: INTER_AREA when shrinking (by halvings first while the target is at
 /// most half the size, a remaining shrink of at most 4/3 then bilinear: the same image within ~1
-/// grey level, several times cheaper), INTER_LINEAR when enlarging, padding grey 127.  Empty when `bgr` is empty or does not have the size `lb` was computed for.
+/// grey level, several times cheaper), INTER_LINEAR when enlarging, padding grey 127.  Empty
+/// when `bgr` is empty or does not have the size `lb` was computed for.
 cv::Mat applyLetterbox(const cv::Mat& bgr, const Letterbox& lb);
 
 /// A box in network-input pixels mapped to image pixels, clipped to the image.
