@@ -177,7 +177,8 @@ ManipulatorStatusSi ManipulatorLink::status(double now) const {
   s.link = link_.health(now);
   s.command_sequence = any_sent_ ? last_sent_.sequence : 0;
   s.acknowledged = any_sent_ && s.valid && s.last_command_sequence == last_sent_.sequence;
-  if (!link_.isUp()) s.faults |= mf::kLink;
+  // No status from the controller yet (a bridge just started): its fields are not the controller's.
+  if (!link_.isUp() || !s.valid) s.faults |= mf::kLink;
   if (bad_command_) s.faults |= mf::kBadCommand;
   s.rejected = rejected_;
   if (rejected_ == protocol::ErrorCode::kNotHomed) s.faults |= mf::kNotHomed;

@@ -233,14 +233,19 @@ HarvestOutputs HarvestMachine::update(const HarvestInputs& inputs) {
     if (running && std::isfinite(c.last_progress)) c.distance += std::fabs(inputs.nav.progress - c.last_progress);
     c.last_progress = inputs.nav.progress;
   }
-  // Hose sensor: each new count is a boll in the hose, the only evidence of a pick.
-  if (inputs.manip.valid) {
+  // Hose sensor: each new count is a boll in the hose, the only evidence of a pick. Counted in
+  // every state once a run has begun: a boll still in transit when a fault or a stop ends the
+  // pick, or sucked in while the link was down, is in the basket all the same.
+  // The count is read only from a status of a live link: a bridge that has just (re)started
+  // reports 0 until the controller's first status, which is no count going back and forth.
+  const bool counting = running || std::isfinite(c.started_at);
+  if (inputs.manip.valid && inputs.manip.link_ok && !(inputs.manip.faults & kFaultLink)) {
     const uint32_t count = inputs.manip.hose_count;
     constexpr uint32_t kMaxCountsPerUpdate = 10;  // more bolls in one status period is no reading
     if (c.hose_seen_valid && count > c.hose_seen && count - c.hose_seen > kMaxCountsPerUpdate) {
       c.event(HarvestEvent::kWarning, 0, "hose count jumped by " + std::to_string(count - c.hose_seen) +
                                              " at once: not counted (bridge restarted?)");
-    } else if (c.hose_seen_valid && count > c.hose_seen && running && c.params.hose_sensor) {
+    } else if (c.hose_seen_valid && count > c.hose_seen && counting && c.params.hose_sensor) {
       c.gone_without_count = 0;
       c.hose_warned = false;
       for (uint32_t k = c.hose_seen; k < count; ++k) {

@@ -25,6 +25,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <functional>
 #include <map>
@@ -414,18 +415,18 @@ TEST_F(FaultMatrix, EveryFaultOnTheWholeStack) {
     return static_cast<int>(state.bolls_picked) == truth;
   });
   std::lock_guard<std::mutex> lock(mutex);
-  // A fault that stops the harvest while the nozzle is on a boll may lose that one boll's count
-  // (picked by the simulator while the link or the harvest was down): at most one per such stop,
-  // never a count above the truth (seen once, 2026-12-22: machine 12, truth 14, five stops mid-pick).
+  // Every boll the simulator took is counted, once: a boll that reaches the hose while the link
+  // or the harvest is down counts when the status carrying it arrives (until 2026-12-22 such a
+  // count was dropped: one CI run ended with machine 12 against truth 14 after five stops
+  // mid-pick). One of difference is allowed for a boll still in the hose at the very end.
   int stops_mid_pick = 0;
   for (const Result& r : results)
     if (r.stop && r.state.rfind("HARVEST/PICK", 0) == 0) ++stops_mid_pick;
   std::printf("  machine count %u, truth %d picked%s; %d fault(s) of its own between the cases; "
               "%d stop(s) mid-pick\n",
               state.bolls_picked, truth, equal ? "" : " (not equal)", spontaneous_, stops_mid_pick);
-  EXPECT_LE(static_cast<int>(state.bolls_picked), truth + 1) << "a pick counted twice";
-  EXPECT_LE(truth - static_cast<int>(state.bolls_picked), std::max(1, stops_mid_pick))
-      << "more picks lost than faults that stopped the harvest mid-pick";
+  EXPECT_LE(std::abs(static_cast<int>(state.bolls_picked) - truth), 1)
+      << "the machine's count is not the truth: a pick counted twice, or a boll in the hose not counted";
   EXPECT_GT(truth, 0) << "nothing picked";
 }
 

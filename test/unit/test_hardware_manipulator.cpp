@@ -304,3 +304,24 @@ TEST(HardwareManipulator, HoseCountUnwrapsAndSurvivesAControllerReboot) {
   EXPECT_EQ(status(2, 10, 0.2), 65539u) << "rebooted: its 2 bolls since the reboot are added";
   EXPECT_EQ(status(2, 60, 0.25), 65539u);
 }
+
+// Between the controller's Hello (link UP) and its first status, the bridge's status fields are
+// its own defaults (a hose count of 0, not the controller's): it reports the link fault.
+TEST(HardwareManipulator, NoControllerStatusYetIsALinkFault) {
+  ManipulatorLink bridge;
+  bridge.link().portOpened(0.0);
+  uint8_t buf[protocol::kMaxFrameSize];
+  protocol::Hello hello;
+  hello.device = protocol::Device::kManipulator;
+  bridge.receive(buf, protocol::encode(hello, buf, sizeof(buf)), 0.05);
+  bridge.update(0.05);
+  ASSERT_TRUE(bridge.link().isUp());
+  EXPECT_NE(bridge.status(0.06).faults & protocol::manipulator_fault::kLink, 0) << "no status yet";
+  protocol::ManipulatorStatus s;
+  s.hose_count = 7;
+  s.uptime_ms = 1000;
+  bridge.receive(buf, protocol::encode(s, buf, sizeof(buf)), 0.1);
+  bridge.update(0.1);
+  EXPECT_EQ(bridge.status(0.1).faults & protocol::manipulator_fault::kLink, 0);
+  EXPECT_EQ(bridge.status(0.1).hose_count, 7u);
+}

@@ -252,3 +252,45 @@ TEST(TaskPickEvidence, AnImplausibleHoseJumpIsNotCounted) {
   l.runUntil([] { return false; }, 0.2);
   EXPECT_EQ(l.last.status.bolls_picked, 1u);
 }
+
+TEST(TaskPickEvidence, ABollThatReachesTheHoseDuringAFaultIsCountedOnce) {
+  Loop l = shortRow();
+  homedAt(l.world, 0.6);
+  l.startHarvest();
+  ASSERT_TRUE(l.runUntilState("HARVEST/FOLLOW", 5.0));
+  l.world.hose_extra = 3;  // three bolls in the hose
+  l.runUntil([] { return false; }, 0.3);
+  ASSERT_EQ(l.last.status.bolls_picked, 3u);
+  // The manipulator bridge dies and restarts: its statuses say the link is down and, until the
+  // controller's first status, carry a count of 0; a boll still in transit passes the sensor.
+  l.world.link_ok = false;
+  l.world.hose_extra = 0;
+  ASSERT_TRUE(l.runUntilState("FAULT", 2.0));
+  l.runUntil([] { return false; }, 0.3);
+  EXPECT_EQ(l.count(HarvestEvent::kWarning), 0) << "a count from a dead link is no count going back";
+  l.world.link_ok = true;  // the controller's status again: its count went on to 4
+  l.world.hose_extra = 4;
+  l.runUntil([] { return false; }, 0.3);
+  ASSERT_TRUE(l.last.status.state.rfind("FAULT", 0) == 0) << l.last.status.state;
+  EXPECT_EQ(l.last.status.bolls_picked, 4u) << "a boll in the hose is in the basket, fault or not; once";
+  // A stale status (no status at all) hides the next count until a status comes again.
+  l.world.manip_status_on = false;
+  l.world.hose_extra = 5;
+  l.runUntil([] { return false; }, 1.0);
+  l.world.manip_status_on = true;
+  l.runUntil([] { return false; }, 0.3);
+  EXPECT_EQ(l.last.status.bolls_picked, 5u);
+  // A restart from FAULT continues the run's counts.
+  l.machine.start();
+  ASSERT_TRUE(l.runUntilState("HARVEST", 10.0));
+  EXPECT_EQ(l.last.status.bolls_picked, 5u);
+}
+
+TEST(TaskPickEvidence, AHoseCountBeforeAnyRunIsNotCounted) {
+  Loop l = shortRow();
+  homedAt(l.world, 0.6);
+  l.runUntil([] { return false; }, 0.3);
+  l.world.hose_extra = 1;  // the sensor tested by hand before the harvest starts
+  l.runUntil([] { return false; }, 0.3);
+  EXPECT_EQ(l.last.status.bolls_picked, 0u);
+}
