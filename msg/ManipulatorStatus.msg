@@ -5,7 +5,7 @@ uint16 FAULT_WATCHDOG=2         # no valid command for 250 ms: steppers stopped,
 uint16 FAULT_LIMIT=4            # an unexpected limit switch stopped an axis
 uint16 FAULT_NOT_HOMED=8        # move refused before homing
 uint16 FAULT_HOMING_FAILED=16   # home switch not found within the axis travel
-uint16 FAULT_LINK=32            # serial link down or stale (set by the bridge)
+uint16 FAULT_LINK=32            # serial link down or stale, or no status from the controller yet (set by the bridge)
 uint16 FAULT_BAD_COMMAND=64     # last command rejected (beyond travel, bad direction)
 
 Header header
