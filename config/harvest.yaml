@@ -37,7 +37,7 @@ crawl_engage_lead: 0.015                   # crawl: the nozzle should reach a bo
 crawl_latency: 0.1                         # crawl: delay from an arm command to motion, plus the status period (times the extension) [s] default 0.1, range [0, 1]
 crawl_cluster: 0.02                        # crawl: among the bolls within this along x of the frontmost, the arm takes the quickest to reach first [m] default 0.02, range [0, 0.5]
 crawl_fallback_behind: 0.1                 # crawl: a candidate the crawl passed, this far behind the nozzle: stop and creep back to it (stop-and-creep fallback, up to max_creep_back) [m] default 0.1, range [0, 2]
-crawl_retry_in_place: true                 # crawl mode: a boll not in the hose after its dwell is tried again at once, the rover standing, while it is still at the nozzle (up to max_attempts), in CRAWL and in the standing picks of the fallback (PICK/BACK_OFF); false: the verification and the fallback decide default true, one of true | false
+crawl_retry_in_place: true                 # crawl: a boll not in the hose after its dwell is tried again at once, the rover standing, while it is still at the nozzle (up to max_attempts); false: the verification and the fallback decide default true, one of true | false
 crawl_hose_wait: 0.25                      # crawl: after the dwell, wait at most this for the hose count before trying again (transit time plus the status period) [s] default 0.25, range [0, 2]
 # --- manipulator moves and the standoff that clears the row
 manipulator_speed: 1.5                     # MOVE_TO belt speed limit (paper: 1.5) [m/s] default 1.5, range [0.05, 1.5]

@@ -378,7 +378,7 @@ class ExtendState : public ArmMoveState {
 /// has built up).
 class DwellState : public HState {
  public:
-  DwellState() : HState("DWELL", {"done", "retry"}) {}
+  DwellState() : HState("DWELL", {"done"}) {}
   void onEnter(HarvestContext& c, double now) override {
     since_ = now;
     engagePick(c);
@@ -389,18 +389,6 @@ class DwellState : public HState {
     if (now - since_ < p.dwell_time) return std::nullopt;
     if (!std::isfinite(c.vacuum_on_since) || now - c.vacuum_on_since < p.vacuum_build_time)
       return std::nullopt;
-    // Crawl mode: no hose count a little after the dwell, the boll is tried again at once
-    // while it is still at the nozzle, instead of a creep back to it after the frames decide.
-    const BollRecord* r = c.target ? c.memory.find(c.target->id) : nullptr;
-    if (p.mode == "crawl" && p.hose_sensor && p.crawl_retry_in_place && r && !r->hose_evidence) {
-      if (now - since_ < p.dwell_time + p.crawl_hose_wait) return std::nullopt;
-      if (r->attempts < p.max_attempts) {
-        c.event(HarvestEvent::kPickFailed, c.target->id,
-                bollText(*c.target, c.memory.relativeX(*r)) + " not in the hose: trying again in place");
-        endPick(c, false);  // this attempt is over; the next one opens its own hose window
-        return Outcome("retry", "no hose count " + mm(now - since_) + " s into the dwell");
-      }
-    }
     return Outcome("done", "dwelt " + mm(now - since_) + " s with suction");
   }
   void onResume(HarvestContext& c, double now) override {
@@ -410,26 +398,6 @@ class DwellState : public HState {
 
  private:
   double since_ = 0.0;
-};
-
-/// PICK/BACK_OFF: off the boll to the standoff, suction on (the simulator, like a real nozzle,
-/// engages afresh only after leaving the boll), then EXTEND again: a new attempt.
-class BackOffState : public ArmMoveState {
- public:
-  explicit BackOffState(const HarvestParams& p) : ArmMoveState("BACK_OFF", {"done"}, p.move_timeout) {}
-  Opt tick(HarvestContext& c, double) override {
-    if (!arrived(c)) return std::nullopt;
-    return Outcome("done", "nozzle off the boll, at h " + mm(c.in.manip.horizontal) + " m: engage again");
-  }
-
- protected:
-  std::vector<std::pair<double, double>> plan(HarvestContext& c) override {
-    if (!c.target) return {};
-    c.setTools(true, c.params.brush);
-    const double s = c.progress();
-    const double v = c.target->vertical;
-    return {{c.clearDepth(s, s, v, v, *c.target), v}};
-  }
 };
 
 /// PICK/RETRACT: back by the standoff, or farther if a boll near the nozzle's height is in the
@@ -483,8 +451,7 @@ class VerifyState : public HState {
 std::unique_ptr<StateMachine<HarvestContext>> buildPick(const HarvestParams& p) {
   StateMachineBuilder<HarvestContext> b("PICK");
   b.addState(std::make_unique<ExtendState>(p), {{"reached", "DWELL"}, {"timeout", "fault"}})
-      .addState(std::make_unique<DwellState>(), {{"done", "RETRACT"}, {"retry", "BACK_OFF"}})
-      .addState(std::make_unique<BackOffState>(p), {{"done", "EXTEND"}, {"timeout", "fault"}})
+      .addState(std::make_unique<DwellState>(), {{"done", "RETRACT"}})
       .addState(std::make_unique<RetractState>(p), {{"done", "VERIFY"}, {"timeout", "fault"}})
       .addState(std::make_unique<VerifyState>(),
                 {{"picked", "picked"}, {"failed", "failed"}, {"pending", "pending"}})

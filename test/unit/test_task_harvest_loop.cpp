@@ -234,33 +234,3 @@ TEST(TaskHarvestLoop, AFaultWithAResumeInFlightStillPausesTheRover) {
   EXPECT_EQ(loop.world.nav, NavState::kPaused);
   EXPECT_NEAR(loop.world.speed, 0.0, 1e-6);
 }
-
-// A standing pick (a boll level with the nozzle when the rover stands) in crawl mode: no hose
-// count after the dwell, the nozzle backs off and engages the boll again at once (PICK/BACK_OFF),
-// with no creep back after the frames decide; mode stop keeps the paper's one attempt per stop.
-TEST(TaskHarvestLoop, AStandingPickIsRetriedInPlaceWhenCrawling) {
-  for (const char* mode : {"crawl", "stop"}) {
-    HarvestParams p;
-    p.mode = mode;
-    FakeWorldParams wp;
-    wp.path_length = 3.0;
-    Loop loop(p, wp);
-    homedAt(loop.world, 0.6);
-    loop.world.bolls = {boll(1, 0.0, 0.35, 0.60)};
-    loop.world.bolls[0].sticky = true;
-    loop.startHarvest();
-    ASSERT_TRUE(loop.runUntil([&] { return loop.last.status.bolls_failed >= 1; }, 60.0)) << mode;
-    const bool crawl = std::string(mode) == "crawl";
-    EXPECT_EQ(loop.sawTransition("HARVEST/PICK/DWELL", "retry", "HARVEST/PICK/BACK_OFF"), crawl) << mode;
-    if (crawl) {
-      EXPECT_TRUE(loop.sawTransition("HARVEST/PICK/BACK_OFF", "done", "HARVEST/PICK/EXTEND"));
-    }
-    int creeps = 0;
-    for (const auto& c : loop.world.nav_log) creeps += c.command == NavigationRequest::kCreep;
-    if (crawl) {
-      EXPECT_EQ(creeps, 0) << "retried in place, not crept back to";
-    }
-    EXPECT_EQ(loop.count(cotton_rover::task::HarvestEvent::kPickStarted), 2) << mode << ": max_attempts 2";
-    EXPECT_EQ(loop.last.status.bolls_picked, 0u);
-  }
-}

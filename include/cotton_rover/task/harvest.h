@@ -63,7 +63,7 @@ struct HarvestParams {
   double crawl_latency = 0.10;        ///< command-to-motion delay of arm and status (timing the extension) [s]
   double crawl_cluster = 0.02;        ///< bolls within this along x of the frontmost: arm order by time [m]
   double crawl_fallback_behind = 0.10;  ///< a passed candidate this far behind: stop and creep back [m]
-  bool crawl_retry_in_place = true;   ///< crawl mode: no hose count after a dwell (crawling or standing): try again at once
+  bool crawl_retry_in_place = true;   ///< no hose count after a crawl's dwell: stop and try again at once
   double crawl_hose_wait = 0.25;      ///< after the dwell, wait this long for the hose count [s]
   // Manipulator
   double manipulator_speed = 1.5;     ///< MOVE_TO speed limit [m/s]
@@ -174,9 +174,8 @@ struct HarvestParams {
              "crawl: among the bolls within this along x of the frontmost, the arm takes the quickest to reach "
              "first");
     v.flag("crawl_retry_in_place", crawl_retry_in_place,
-           "crawl mode: a boll not in the hose after its dwell is tried again at once, the rover standing, while "
-           "it is still at the nozzle (up to max_attempts), in CRAWL and in the fallback's standing picks "
-           "(PICK/BACK_OFF); false: the verification and the fallback decide");
+           "crawl: a boll not in the hose after its dwell is tried again at once, the rover standing, while it "
+           "is still at the nozzle (up to max_attempts); false: the verification and the fallback decide");
     v.number("crawl_hose_wait", crawl_hose_wait, 0.0, 2.0, "s",
              "crawl: after the dwell, wait at most this for the hose count before trying again (transit time "
              "plus the status period)");
