@@ -15,7 +15,7 @@
   <arg name="rviz" default="false" doc="start rviz (needs a display)"/>
   <arg name="demo" default="harvest" doc="harvest, navigation or drive"/>
   <arg name="hardware" default="serial" doc="sim.launch hardware: serial (bridges + fake Arduinos) or topic"/>
-  <arg name="realtime_factor" default="$(eval 1.0 if demo == 'harvest' else 2.0)" doc="sim seconds per wall second (the harvest renders and detects at 10 Hz: 1.0 on 2 cores)"/>
+  <arg name="realtime_factor" default="2.0" doc="sim seconds per wall second (the harvest at 2.0 on 2 cores: the detector takes a whole core and falls behind the 10 Hz frames, a 737 s harvest against 640 s at 1.0 for the same picks in one run each, docs/harvest.md; 1.0 runs it at real time)"/>
   <arg name="scenario" default="$(eval 'paper_picking.yaml' if demo == 'harvest' else 'paper_field.yaml')" doc="file in config/scenarios/"/>
   <arg name="record" default="true" doc="record the run (sim.launch record, docs/record.md): a run directory in $ROS_HOME/cotton_rover/runs"/>
   <arg name="record_images" default="none" doc="images in the record: none (default: the demo's frames are rendered from the scenario; throttled costs ~0.65 GB/min and ~25% of a core) | throttled (stereo pairs at 2 Hz) | full"/>

@@ -134,6 +134,20 @@ int main(int argc, char** argv) {
   if (outcome.empty()) return 1;  // shut down from outside
   const double t = end.toSec();
   std::printf("%s", demo.summary(outcome, t).c_str());
+  {
+    // The conditions of these figures, printed next to them.
+    double rtf = 1.0;
+    if (!ros::param::get("/fake_hardware/realtime_factor", rtf)) ros::param::get("/field_sim/realtime_factor", rtf);
+    std::string pose_topic = "?", weights = "?";
+    double confidence = NAN;
+    ros::param::get("/navigation/pose_topic", pose_topic);
+    ros::param::get("/boll_detector/detector/model_weights", weights);
+    ros::param::get("/boll_detector/detector/confidence_threshold", confidence);
+    std::printf("conditions: scenario %s (seed %d), sim at %.2fx real time, pose from %s, "
+                "detector %s at confidence %.2f, harvest mode %s; one run\n",
+                scenario.substr(scenario.find_last_of('/') + 1).c_str(), world.seed, rtf, pose_topic.c_str(),
+                weights.c_str(), confidence, harvest.harvest.mode.c_str());
+  }
   if (state) {
     const int truth = demo.table(t).picked;
     const int diff = static_cast<int>(state->bolls_picked) - truth;
