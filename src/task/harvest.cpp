@@ -238,7 +238,7 @@ HarvestOutputs HarvestMachine::update(const HarvestInputs& inputs) {
   // pick, or sucked in while the link was down, is in the basket all the same.
   // The count is read only from a status of a live link: a bridge that has just (re)started
   // reports 0 until the controller's first status, which is no count going back and forth.
-  const bool counting = running || std::isfinite(c.started_at);
+  const bool counting = std::isfinite(c.started_at);  // set on the first HOMING, so while running too
   if (inputs.manip.valid && inputs.manip.link_ok && !(inputs.manip.faults & kFaultLink)) {
     const uint32_t count = inputs.manip.hose_count;
     constexpr uint32_t kMaxCountsPerUpdate = 10;  // more bolls in one status period is no reading

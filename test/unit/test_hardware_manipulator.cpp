@@ -18,6 +18,25 @@ namespace {
 
 using Action = protocol::ManipulatorAction;
 
+/// A bridge straight on the wire: the controller's Hello at 0.05 s brings the link UP.
+void helloUp(ManipulatorLink& bridge) {
+  bridge.link().portOpened(0.0);
+  uint8_t buf[protocol::kMaxFrameSize];
+  protocol::Hello hello;
+  hello.device = protocol::Device::kManipulator;
+  bridge.receive(buf, protocol::encode(hello, buf, sizeof(buf)), 0.05);
+}
+
+/// The controller's status with @p count and @p uptime at @p now, then the bridge's update.
+void receiveStatus(ManipulatorLink& bridge, uint16_t count, uint32_t uptime, double now) {
+  uint8_t buf[protocol::kMaxFrameSize];
+  protocol::ManipulatorStatus s;
+  s.hose_count = count;
+  s.uptime_ms = uptime;
+  bridge.receive(buf, protocol::encode(s, buf, sizeof(buf)), now);
+  bridge.update(now);
+}
+
 /// Bridge + fake Arduino + two belt axes whose true positions follow the STEP pulses.
 struct ManipRig {
   std::unique_ptr<ManipulatorLink> bridge = std::make_unique<ManipulatorLink>();
@@ -285,18 +304,9 @@ TEST(HardwareManipulator, HoseCountReachesTheBridge) {
 // The controller's 16-bit count wraps and restarts at a reboot; the bridge's never goes back.
 TEST(HardwareManipulator, HoseCountUnwrapsAndSurvivesAControllerReboot) {
   ManipulatorLink bridge;
-  bridge.link().portOpened(0.0);
-  uint8_t buf[protocol::kMaxFrameSize];
-  protocol::Hello hello;
-  hello.device = protocol::Device::kManipulator;
-  bridge.receive(buf, protocol::encode(hello, buf, sizeof(buf)), 0.05);
+  helloUp(bridge);
   auto status = [&](uint16_t count, uint32_t uptime, double now) {
-    protocol::ManipulatorStatus s;
-    s.hose_count = count;
-    s.uptime_ms = uptime;
-    const size_t n = protocol::encode(s, buf, sizeof(buf));
-    bridge.receive(buf, n, now);
-    bridge.update(now);
+    receiveStatus(bridge, count, uptime, now);
     return bridge.status(now).hose_count;
   };
   EXPECT_EQ(status(65534, 1000, 0.1), 65534u);
@@ -309,19 +319,11 @@ TEST(HardwareManipulator, HoseCountUnwrapsAndSurvivesAControllerReboot) {
 // its own defaults (a hose count of 0, not the controller's): it reports the link fault.
 TEST(HardwareManipulator, NoControllerStatusYetIsALinkFault) {
   ManipulatorLink bridge;
-  bridge.link().portOpened(0.0);
-  uint8_t buf[protocol::kMaxFrameSize];
-  protocol::Hello hello;
-  hello.device = protocol::Device::kManipulator;
-  bridge.receive(buf, protocol::encode(hello, buf, sizeof(buf)), 0.05);
+  helloUp(bridge);
   bridge.update(0.05);
   ASSERT_TRUE(bridge.link().isUp());
   EXPECT_NE(bridge.status(0.06).faults & protocol::manipulator_fault::kLink, 0) << "no status yet";
-  protocol::ManipulatorStatus s;
-  s.hose_count = 7;
-  s.uptime_ms = 1000;
-  bridge.receive(buf, protocol::encode(s, buf, sizeof(buf)), 0.1);
-  bridge.update(0.1);
+  receiveStatus(bridge, 7, 1000, 0.1);
   EXPECT_EQ(bridge.status(0.1).faults & protocol::manipulator_fault::kLink, 0);
   EXPECT_EQ(bridge.status(0.1).hose_count, 7u);
 }
