@@ -138,14 +138,13 @@ int main(int argc, char** argv) {
     // The conditions of these figures, printed next to them.
     double rtf = 1.0;
     if (!ros::param::get("/fake_hardware/realtime_factor", rtf)) ros::param::get("/field_sim/realtime_factor", rtf);
-    std::string pose_topic = "?", weights = "?";
+    std::string weights = "?";
     double confidence = NAN;
-    ros::param::get("/navigation/pose_topic", pose_topic);
     ros::param::get("/boll_detector/detector/model_weights", weights);
     ros::param::get("/boll_detector/detector/confidence_threshold", confidence);
     std::printf("conditions: scenario %s (seed %d), sim at %.2fx real time, pose from %s, "
                 "detector %s at confidence %.2f, harvest mode %s; one run\n",
-                scenario.substr(scenario.find_last_of('/') + 1).c_str(), world.seed, rtf, pose_topic.c_str(),
+                scenario.substr(scenario.find_last_of('/') + 1).c_str(), world.seed, rtf, nav.pose_topic.c_str(),
                 weights.c_str(), confidence, harvest.harvest.mode.c_str());
   }
   if (state) {
