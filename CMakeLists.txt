@@ -189,6 +189,7 @@ add_library(${PROJECT_NAME}_perception
   src/perception/detection_metrics.cpp
   src/perception/detector.cpp
   src/perception/letterbox.cpp
+  src/perception/motion_triangulator.cpp
   src/perception/nms.cpp
   src/perception/row_heading.cpp
   src/perception/stereo.cpp
@@ -500,6 +501,7 @@ if(CATKIN_ENABLE_TESTING)
     test/unit/test_perception_labels.cpp
     test/unit/test_perception_letterbox.cpp
     test/unit/test_perception_metrics.cpp
+    test/unit/test_perception_motion.cpp
     test/unit/test_perception_nms.cpp
     test/unit/test_perception_pipeline.cpp
     test/unit/test_perception_stereo.cpp

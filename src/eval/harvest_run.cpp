@@ -138,14 +138,65 @@ ReachCauses reachCauses(const sim::Field& field, const std::vector<sim::BollStat
   return c;
 }
 
+double BollSightings::medianError() const {
+  if (errors.empty()) return std::numeric_limits<double>::infinity();
+  std::vector<double> e = errors;
+  std::nth_element(e.begin(), e.begin() + static_cast<long>(e.size() / 2), e.end());
+  return e[e.size() / 2];
+}
+
+std::string BollSightings::mainFailure() const {
+  std::string best;
+  int n = 0;
+  for (const auto& [reason, count] : stereo_failures)
+    if (count > n) best = reason, n = count;
+  return best;
+}
+
+void tallySightings(const std::vector<sim::BollLabel>& labels, const perception::FrameResult& result,
+                    const std::map<uint32_t, Eigen::Vector3d>& truth_in_odom,
+                    std::map<uint32_t, BollSightings>& sightings) {
+  for (const sim::BollLabel& l : labels) {
+    if (l.state != sim::BollState::kOpen) continue;
+    const auto truth = truth_in_odom.find(l.boll_id);
+    if (truth == truth_in_odom.end()) continue;
+    BollSightings& s = sightings[l.boll_id];
+    s.max_visible = std::max(s.max_visible, l.visible_fraction);
+    if (!(l.visible_fraction >= 0.3)) continue;
+    ++s.in_view;
+    const perception::BollResult* best = nullptr;
+    double best_iou = 0.0;
+    for (const perception::BollResult& b : result.bolls) {
+      const double inter = (b.box & l.box).area();
+      const double iou = inter > 0.0 ? inter / (b.box.area() + l.box.area() - inter) : 0.0;
+      if (iou > best_iou) best = &b, best_iou = iou;
+    }
+    if (!best || best_iou < 0.5) continue;
+    ++s.detected;
+    if (!best->stereo_valid) {
+      ++s.stereo_failures[best->stereo_reason.empty() ? "invalid" : best->stereo_reason];
+      continue;
+    }
+    ++s.located;
+    s.errors.push_back((best->position_odom - truth->second).norm());
+    s.tracked += best->track_id != 0;
+  }
+}
+
 std::string formatUnreachedBolls(const ReachCauses& c) {
   std::string out;
-  char buf[400];
+  char buf[600];
   for (const UnreachedBoll& u : c.bolls) {
+    const BollSightings& s = u.sightings;
+    char located[80] = "";
+    if (s.located > 0) std::snprintf(located, sizeof located, " (median error %.0f mm)", 1e3 * s.medianError());
+    const std::string failure = s.mainFailure();
     std::snprintf(buf, sizeof buf,
-                  "  boll %u: %s; along %.3f m, h %.3f m, height %.3f m; labelled in %d left frames (max "
-                  "visible %.2f); nearest track %.3f m%s%s\n",
-                  u.id, u.cause.c_str(), u.arm.x(), u.arm.y(), u.arm.z(), u.frames_labelled, u.max_visible,
+                  "  boll %u: %s; along %.3f m, h %.3f m, height %.3f m; in view in %d left frames (max "
+                  "visible %.2f), boxed in %d, located by stereo in %d%s, on a track in %d%s%s; nearest track "
+                  "%.3f m%s%s\n",
+                  u.id, u.cause.c_str(), u.arm.x(), u.arm.y(), u.arm.z(), s.in_view, s.max_visible, s.detected,
+                  s.located, located, s.tracked, failure.empty() ? "" : "; stereo mostly: ", failure.c_str(),
                   u.nearest_track, u.skip_reason.empty() ? "" : "; ", u.skip_reason.c_str());
     out += buf;
   }
@@ -153,13 +204,16 @@ std::string formatUnreachedBolls(const ReachCauses& c) {
 }
 
 std::string formatReachCauses(const ReachCauses& c, int present) {
-  char buf[600];
+  char view[120] = "";
+  if (c.never_in_view >= 0)
+    std::snprintf(view, sizeof view, "; %d of them never in view, visible < 0.3 in every left frame", c.never_in_view);
+  char buf[800];
   std::snprintf(buf, sizeof buf,
                 "Never reached: %d of %d present bolls: %d outside the workspace, %d never tracked by stereo "
-                "(no track within %.0f mm), %d picked at but never engaged by the nozzle, %d passed and "
+                "(no track within %.0f mm%s), %d picked at but never engaged by the nozzle, %d passed and "
                 "skipped as too far behind, %d skipped at the path's end, %d judged out of the arm's reach "
                 "by the task, %d tracked but never picked at\n",
-                c.never_reached, present, c.outside_workspace, c.never_detected, 1e3 * c.match_radius,
+                c.never_reached, present, c.outside_workspace, c.never_detected, 1e3 * c.match_radius, view,
                 c.attempted_missed, c.skipped_behind, c.skipped_path_end, c.skipped_out_of_reach,
                 c.detected_not_attempted);
   return buf;
@@ -218,7 +272,10 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
   std::map<uint32_t, std::string> skip_reason;               // track id -> last skip message
   std::vector<double> nearest_track(world.field().bolls().size(),  // per boll: closest track [m]
                                     std::numeric_limits<double>::infinity());
-  std::map<uint32_t, std::pair<int, double>> labelled;       // boll id -> (frames, max visible)
+  std::map<uint32_t, BollSightings> sightings;               // boll id -> what perception made of it
+  std::map<uint32_t, Eigen::Vector3d> open_at;               // open boll id -> true centre (map = odom here)
+  for (size_t i = 0; i < world.field().bolls().size(); ++i)
+    if (start_states[i] == sim::BollState::kOpen) open_at[world.field().bolls()[i].id] = world.field().bolls()[i].position;
 
   std::mt19937_64 rng(opt.noise_seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
@@ -286,12 +343,7 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
         frame_results.push_back(fr);
         frame_seconds.push_back(cpu);
       }
-      for (const sim::BollLabel& l : f.left_labels) {
-        if (l.state != sim::BollState::kOpen) continue;
-        auto& seen = labelled[l.boll_id];
-        seen.first += l.visible_fraction >= 0.3;
-        seen.second = std::max(seen.second, l.visible_fraction);
-      }
+      tallySightings(f.left_labels, fr, open_at, sightings);
       if (!fr.ok) continue;
       PendingFrame p;
       p.stamp = stamp;
@@ -427,8 +479,12 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
       for (size_t i = 0; i < world.field().bolls().size(); ++i) index_of[world.field().bolls()[i].id] = i;
       for (UnreachedBoll& u : r.reach_causes.bolls) {
         if (const auto it = index_of.find(u.id); it != index_of.end()) u.nearest_track = nearest_track[it->second];
-        if (const auto it = labelled.find(u.id); it != labelled.end())
-          std::tie(u.frames_labelled, u.max_visible) = it->second;
+        if (const auto it = sightings.find(u.id); it != sightings.end()) u.sightings = it->second;
+      }
+      if (wp.camera.labels) {
+        r.reach_causes.never_in_view = 0;
+        for (const UnreachedBoll& u : r.reach_causes.bolls)
+          r.reach_causes.never_in_view += u.cause == "never tracked" && u.sightings.in_view == 0;
       }
       break;
     }

@@ -37,6 +37,7 @@ std::vector<std::string> BollPerceptionParams::validate() const {
   std::vector<std::string> errors = common::validateParams(*this);
   for (const auto& e : extraChecks(detector, "detector/")) errors.push_back(e);
   for (const auto& e : extraChecks(stereo, "stereo/")) errors.push_back(e);
+  for (const auto& e : extraChecks(motion, "motion/")) errors.push_back(e);
   return errors;
 }
 
@@ -44,7 +45,7 @@ BollPerception::BollPerception(const BollPerceptionParams& params)
     : BollPerception(params, std::make_shared<Detector>(params.detector)) {}
 
 BollPerception::BollPerception(const BollPerceptionParams& params, std::shared_ptr<Detector> detector)
-    : params_(params), detector_(std::move(detector)), stereo_(params.stereo), tracker_(params.tracker) {
+    : params_(params), detector_(std::move(detector)), stereo_(params.stereo), motion_(params.motion), tracker_(params.tracker) {
   const auto errors = params.validate();
   if (!errors.empty())
     throw std::runtime_error("BollPerception: bad parameters: " + common::joinErrors(errors));
@@ -86,6 +87,26 @@ FrameResult BollPerception::processDetections(double stamp, const std::vector<De
   const Eigen::Matrix3d R_odom = odom_from_left_optical.linear();
   std::vector<Observation> observations;
   std::vector<size_t> observed;  // index into out.bolls per observation
+  auto place = [&](BollResult& b, const Eigen::Vector3d& optical, const Eigen::Matrix3d& cov_odom) {
+    b.position_optical = optical;
+    b.position_target = target_from_left_optical * optical;
+    b.position_odom = odom_from_left_optical * optical;
+    b.covariance_target = R_target * R_odom.transpose() * cov_odom * R_odom * R_target.transpose();
+    if (!b.position_target.allFinite() || !b.position_odom.allFinite() || !b.covariance_target.allFinite()) {
+      b.stereo_valid = false;
+      b.stereo_reason = "non-finite position";
+      return;
+    }
+    Observation o;
+    o.position = b.position_odom;
+    o.covariance = cov_odom;
+    o.confidence = b.confidence;
+    observations.push_back(o);
+    observed.push_back(static_cast<size_t>(&b - out.bolls.data()));
+  };
+  out.bolls.reserve(detections.size());
+  std::vector<size_t> unplaced;  // boxes stereo failed on, for the motion triangulation
+  std::vector<MotionBox> boxes;
   for (const Detection& d : detections) {
     BollResult b;
     b.box = d.box;
@@ -96,25 +117,24 @@ FrameResult BollPerception::processDetections(double stamp, const std::vector<De
     b.disparity = p.disparity;
     b.stereo_score = p.score;
     b.stereo_reason = p.reason;
-    if (p.valid) {
-      b.position_optical = p.point;
-      b.position_target = target_from_left_optical * p.point;
-      b.position_odom = odom_from_left_optical * p.point;
-      b.covariance_target = R_target * p.covariance * R_target.transpose();
-      if (!b.position_target.allFinite() || !b.position_odom.allFinite() ||
-          !b.covariance_target.allFinite()) {
-        b.stereo_valid = false;
-        b.stereo_reason = "non-finite position";
-      } else {
-        Observation o;
-        o.position = b.position_odom;
-        o.covariance = R_odom * p.covariance * R_odom.transpose();
-        o.confidence = d.confidence;
-        observations.push_back(o);
-        observed.push_back(out.bolls.size());
-      }
-    }
     out.bolls.push_back(b);
+    if (p.valid) {
+      place(out.bolls.back(), p.point, R_odom * p.covariance * R_odom.transpose());
+    } else {
+      unplaced.push_back(out.bolls.size() - 1);
+      MotionBox m;
+      m.centre = Eigen::Vector2d(d.box.x + 0.5 * d.box.width, d.box.y + 0.5 * d.box.height);
+      m.width = d.box.width;
+      boxes.push_back(m);
+    }
+  }
+  const std::vector<MotionFix> fixes = motion_.update(stamp, boxes, cam, odom_from_left_optical);
+  for (size_t k = 0; k < unplaced.size() && k < fixes.size(); ++k) {
+    if (!fixes[k].valid) continue;
+    BollResult& b = out.bolls[unplaced[k]];
+    b.stereo_valid = true;
+    b.triangulated = true;
+    place(b, odom_from_left_optical.inverse() * fixes[k].point, fixes[k].covariance);
   }
   const std::vector<uint32_t> ids = tracker_.update(stamp, observations);
   if (ids.size() == observations.size()) {

@@ -347,6 +347,7 @@ int main(int argc, char** argv) {
       << ",\n  \"never_reached\": {\"total\": " << r.reach_causes.never_reached
       << ", \"outside_workspace\": " << r.reach_causes.outside_workspace
       << ", \"never_tracked\": " << r.reach_causes.never_detected
+      << ", \"never_in_view\": " << r.reach_causes.never_in_view
       << ", \"picked_at_not_engaged\": " << r.reach_causes.attempted_missed
       << ", \"skipped_behind\": " << r.reach_causes.skipped_behind
       << ", \"skipped_path_end\": " << r.reach_causes.skipped_path_end

@@ -96,3 +96,45 @@ TEST(EvalHarvest, ReachCausesClassifyEveryUnreachedBoll) {
   }
   EXPECT_NE(ev::formatUnreachedBolls(c).find("never tracked"), std::string::npos);
 }
+
+TEST(EvalHarvest, SightingsTellNeverInViewFromMissedByStereoOrTracking) {
+  const std::map<uint32_t, Eigen::Vector3d> truth = {
+      {1, {1.0, 0.0, 0.5}}, {2, {2.0, 0.0, 0.5}}, {3, {3.0, 0.0, 0.5}}, {4, {4.0, 0.0, 0.5}}};
+  cotton_rover::perception::FrameResult fr;
+  fr.ok = true;
+  auto box = [&](double x, bool valid, const std::string& reason, const Eigen::Vector3d& at, uint32_t track) {
+    cotton_rover::perception::BollResult b;
+    b.box = cv::Rect2d(x, 100.0, 40.0, 40.0);
+    b.stereo_valid = valid;
+    b.stereo_reason = reason;
+    b.position_odom = at;
+    b.track_id = track;
+    fr.bolls.push_back(b);
+  };
+  box(10.0, true, "", {1.0, 0.0, 0.52}, 7);                        // boll 1: located 20 mm off, tracked
+  box(66.0, false, "no consistent disparity", Eigen::Vector3d::Zero(), 0);  // boll 2: IoU 0.43, not its box
+  box(112.0, false, "no consistent disparity", Eigen::Vector3d::Zero(), 0);  // boll 3: boxed, stereo failed
+  const std::vector<cs::BollLabel> labels = {
+      label(1, cs::BollState::kOpen, 0.9, 10.0), label(2, cs::BollState::kOpen, 0.8, 50.0),
+      label(3, cs::BollState::kOpen, 0.6, 110.0), label(4, cs::BollState::kOpen, 0.2, 160.0),
+      label(5, cs::BollState::kOpen, 1.0, 210.0),  // not in the truth map: skipped
+      label(1, cs::BollState::kPicked, 1.0, 10.0)};  // not open: skipped
+  std::map<uint32_t, ev::BollSightings> s;
+  ev::tallySightings(labels, fr, truth, s);
+  ev::tallySightings(labels, fr, truth, s);
+  EXPECT_EQ(s.count(5), 0u);
+  EXPECT_EQ(s[1].in_view, 2);
+  EXPECT_EQ(s[1].detected, 2);
+  EXPECT_EQ(s[1].located, 2);
+  EXPECT_EQ(s[1].tracked, 2);
+  EXPECT_NEAR(s[1].medianError(), 0.02, 1e-9);
+  EXPECT_EQ(s[1].mainFailure(), "");
+  EXPECT_EQ(s[2].in_view, 2);
+  EXPECT_EQ(s[2].detected, 0) << "a box overlapping by IoU 0.43 is not its box";
+  EXPECT_EQ(s[3].detected, 2);
+  EXPECT_EQ(s[3].located, 0);
+  EXPECT_EQ(s[3].mainFailure(), "no consistent disparity");
+  EXPECT_TRUE(std::isinf(s[3].medianError()));
+  EXPECT_EQ(s[4].in_view, 0) << "visible 0.2: not in view";
+  EXPECT_DOUBLE_EQ(s[4].max_visible, 0.2);
+}

@@ -2,6 +2,8 @@
 // 3-D position of rendered bolls, tracking while the rover moves, rejections, the debug image.
 #include <gtest/gtest.h>
 
+#include <opencv2/imgproc.hpp>
+
 #include <set>
 
 #include "cotton_rover/common/yaml_param_reader.h"
@@ -116,6 +118,58 @@ TEST(Pipeline, RenderedBollsAreLocatedAndTrackedAsTheRoverMoves) {
     all.insert(*set.begin());
   }
   EXPECT_EQ(all.size(), truth.size()) << "three bolls, three ids";
+}
+
+TEST(Pipeline, ABollHiddenInTheRightViewIsPlacedFromTheLeftCamerasMotion) {
+  sim::CameraParams cam_params;
+  cam_params.labels = true;
+  cam_params.lighting = "cloud";
+  const sim::StereoRenderer renderer(cam_params, 5);
+  const std::vector<Eigen::Vector3d> truth = {{0.70, 0.10, 1.00}, {0.60, -0.15, 0.45}};
+  const sim::Field field = sceneWith(truth);
+  const StereoCamera cam = cameraOf(cam_params);
+  const Eigen::Isometry3d left_in_base = sim::opticalInBase(cam_params, false);
+  const Eigen::Isometry3d target_from_left = manipulatorInBase().inverse() * left_in_base;
+  for (const bool motion : {true, false}) {
+    BollPerceptionParams params = simParams();
+    params.motion.enabled = motion;
+    BollPerception perception(params, nullptr);
+    int placed = 0;
+    uint32_t track = 0;
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Isometry3d base = baseAt(-0.15 + 0.05 * k);  // 5 cm per frame
+      sim::StereoFrame frame = renderer.render(field, base, k * 100000000LL);
+      // A leaf in front of boll 2 in the right view only.
+      for (const auto& l : frame.right_labels)
+        if (l.boll_id == 2) cv::rectangle(frame.right, l.box, cv::Scalar(40, 110, 50), cv::FILLED);
+      std::vector<Detection> boxes;
+      for (const auto& l : frame.left_labels) boxes.push_back({l.box, 0.9f, 0});
+      const FrameResult r = perception.processDetections(0.1 * k, boxes, frame.left, frame.right, cam,
+                                                         base * left_in_base, target_from_left);
+      ASSERT_TRUE(r.ok) << r.error;
+      for (size_t i = 0; i < r.bolls.size(); ++i) {
+        const BollResult& b = r.bolls[i];
+        if (frame.left_labels[i].boll_id != 2) {
+          EXPECT_TRUE(b.stereo_valid && !b.triangulated) << "boll 1: the stereo pair places it";
+          continue;
+        }
+        EXPECT_FALSE(b.stereo_reason.empty()) << "the pair cannot place boll 2";
+        if (!b.stereo_valid) continue;
+        EXPECT_TRUE(b.triangulated);
+        EXPECT_LT((b.position_odom - truth[1]).norm(), 0.02) << "frame " << k;
+        const Eigen::Vector3d in_base = truth[1] - base.translation();
+        EXPECT_LT((b.position_target - manipulatorInBase().inverse() * in_base).norm(), 0.02) << "frame " << k;
+        ++placed;
+        if (b.track_id) track = b.track_id;
+      }
+    }
+    if (motion) {
+      EXPECT_EQ(placed, 6) << "from the third view on (0.10 m of travel; two span 0.05 m)";
+      EXPECT_NE(track, 0u) << "and tracked";
+    } else {
+      EXPECT_EQ(placed, 0) << "without motion/enabled it is never placed";
+    }
+  }
 }
 
 TEST(Pipeline, BadFramesAreRejected) {

@@ -76,6 +76,30 @@ struct HarvestRunOptions {
   HarvestRunObserver* observer = nullptr;  ///< sees every step (not owned; null = none)
 };
 
+/// What perception made of one boll over a run: the left frames in which the renderer shows it
+/// (open, visible >= 0.3), and in how many of them a box found it, stereo placed that box and a
+/// confirmed track took it (labels on: `--truth-detections` or `label_frames`).
+struct BollSightings {
+  int in_view = 0;           ///< left frames with the boll open and visible >= 0.3
+  double max_visible = 0.0;  ///< its largest visible fraction in any left frame
+  int detected = 0;          ///< of those, frames with a box overlapping its own (IoU >= 0.5)
+  int located = 0;           ///< of those, the box's stereo position was valid
+  int tracked = 0;           ///< of those, the position went to a confirmed track
+  std::map<std::string, int> stereo_failures;  ///< stereo's reason -> frames, for the detected boxes
+  std::vector<double> errors;                  ///< |stereo position - truth| of the located boxes [m]
+  /// The median of `errors` (infinity when none).
+  double medianError() const;
+  /// The most frequent stereo failure ("" when none).
+  std::string mainFailure() const;
+};
+
+/// Adds one frame to `sightings` (boll id -> tally): each open label of `labels` matched to the
+/// result's box with the largest IoU; `truth_in_odom` = boll id -> its true centre in the frame of
+/// the result's position_odom.  Labels of bolls not in `truth_in_odom` are skipped.
+void tallySightings(const std::vector<sim::BollLabel>& labels, const perception::FrameResult& result,
+                    const std::map<uint32_t, Eigen::Vector3d>& truth_in_odom,
+                    std::map<uint32_t, BollSightings>& sightings);
+
 /// One present boll the end-effector never reached, with what the run saw of it.
 struct UnreachedBoll {
   uint32_t id = 0;
@@ -83,8 +107,7 @@ struct UnreachedBoll {
                       ///< skipped at the path's end | judged out of reach | tracked, not picked at
   Eigen::Vector3d arm = Eigen::Vector3d::Zero();  ///< truth: along the row, axis position h, height above the arm [m]
   double nearest_track = std::numeric_limits<double>::infinity();  ///< closest stereo-valid track position [m]
-  int frames_labelled = 0;     ///< left frames in which the renderer labels it (open, visible >= 0.3)
-  double max_visible = 0.0;    ///< its largest visible fraction in a left frame
+  BollSightings sightings;     ///< what perception made of it (labels on; else all zero)
   std::string skip_reason;     ///< the machine's last "boll skipped" message on a track of it
 };
 
@@ -94,6 +117,9 @@ struct ReachCauses {
   int never_reached = 0;           ///< present, never touched by the end-effector
   int outside_workspace = 0;       ///< outside the ReachEnvelope
   int never_detected = 0;          ///< no stereo-valid track came within match_radius of it
+  /// Of never_detected, with labels on: never visible >= 0.3 in any left frame (no camera-guided
+  /// rover could have found them from this camera); -1 when the run had no labels.
+  int never_in_view = -1;
   int attempted_missed = 0;        ///< a pick started on a track of it, the nozzle never engaged it
   int skipped_behind = 0;          ///< the rover passed it: skipped as too far behind to creep back
   int skipped_path_end = 0;        ///< skipped beyond the path's end or once the path was finished

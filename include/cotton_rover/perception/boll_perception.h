@@ -15,6 +15,7 @@
 
 #include "cotton_rover/common/params.h"
 #include "cotton_rover/perception/detector.h"
+#include "cotton_rover/perception/motion_triangulator.h"
 #include "cotton_rover/perception/stereo.h"
 #include "cotton_rover/perception/tracker.h"
 
@@ -26,12 +27,14 @@ namespace perception {
 struct BollPerceptionParams {
   DetectorParams detector;
   StereoParams stereo;
+  MotionTriangulationParams motion;
   TrackerParams tracker;
 
   template <class V>
   void visit(V& v) {
     v.group("detector", detector);
     v.group("stereo", stereo);
+    v.group("motion", motion);
     v.group("tracker", tracker);
   }
   std::vector<std::string> validate() const;
@@ -46,6 +49,9 @@ struct BollResult {
   double disparity = 0.0;    ///< [px]
   double stereo_score = 0.0;  ///< ZNCC at the match
   std::string stereo_reason;  ///< why stereo failed ("" when valid)
+  /// The position is from the left camera's motion (MotionTriangulator: stereo_valid is then true,
+  /// stereo_reason keeps the pair's failure), not from the stereo pair.
+  bool triangulated = false;
   Eigen::Vector3d position_optical = Eigen::Vector3d::Zero();  ///< left optical frame [m]
   Eigen::Vector3d position_target = Eigen::Vector3d::Zero();   ///< target frame [m]
   Eigen::Vector3d position_odom = Eigen::Vector3d::Zero();     ///< odom [m]
@@ -95,6 +101,7 @@ class BollPerception {
   BollPerceptionParams params_;
   std::shared_ptr<Detector> detector_;
   StereoLocator stereo_;
+  MotionTriangulator motion_;
   BollTracker tracker_;
   double last_stamp_ = -1e300;
 };
