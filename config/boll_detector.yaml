@@ -42,18 +42,20 @@ stereo:
   centre_std: 1.5  # box-centre uncertainty used for the covariance [px] default 1.5, range [0, 50]
   boll_radius: 0.0217  # moved along the ray from the matched lint surface to the boll centroid (a dome seen from above: ~2/3 of the radius, 0.0217 for a 65 mm boll; calibrate on the rover) [m] default 0.0217, range [0, 0.2]
 motion:
-  enabled: true  # place the boxes stereo cannot (hidden in the right view, no consistent disparity) by triangulating the left camera's views of them along the row [bool] default true
+  enabled: false  # place the boxes stereo cannot (hidden in the right view, no consistent disparity) by triangulating the left camera's views of them along the row; off: with the detector's boxes it cost time and picked no more (docs/detection.md) [bool] default false
   min_baseline: 0.08  # camera travel the views of a boll must span before they place it (depth error ~ distance^2 x pixel_std / (fx x baseline)) [m] default 0.08, range [0.01, 2]
   min_rays: 3  # views of a boll needed before they place it [views] default 3, range [2, 100]
   gate: 0.015  # a view joins a boll's views when every one of them passes this close to their common point [m] default 0.015, range [0.001, 0.2]
   angle_gate: 0.01  # while a boll's views come from within 0.02 m: a view this close in direction to the last joins them [rad] default 0.01, range [0.0001, 0.2]
   max_age: 2  # a boll's views with no new one for this long are dropped [s] default 2, range [0.1, 60]
   max_rays: 30  # views kept per boll (the oldest go) [views] default 30, range [2, 1000]
-  pixel_std: 1  # box-centre noise, for the covariance [px] default 1, range [0.01, 50]
+  pixel_std: 1  # box-centre noise for the covariance (at least: the views' scatter about their point, if larger) [px] default 1, range [0.01, 50]
+  max_std: 0.02  # views place a boll only once its position along them is this certain (distance^2 x noise / (fx x baseline)) [m] default 0.02, range [0.001, 1]
   min_depth: 0.3  # a point nearer than this to a camera centre is rejected [m] default 0.3, range [0.05, 10]
   max_depth: 3  # a point farther than this from a camera centre is rejected [m] default 3, range [0.1, 50]
   min_diameter: 0.03  # a point at which a view's box would be a boll smaller than this is rejected (box width x distance / fx) [m] default 0.03, range [0, 1]
   max_diameter: 0.12  # a point at which a view's box would be a boll larger than this is rejected [m] default 0.12, range [0.001, 2]
+  max_aspect: 1.25  # a box more elongated than this (long side / short side) is not used: the box of a partly hidden boll follows its visible part, whose centre drifts as the rover moves [1] default 1.25, range [1, 10]
 tracker:
   gate_distance: 0.05  # farthest observation associated with a track (below the closest boll spacing) [m] default 0.05, range [0.001, 1]
   min_hits: 3  # observations before a track is confirmed [frames] default 3, range [1, 100]

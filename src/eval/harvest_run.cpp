@@ -344,6 +344,15 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
         frame_seconds.push_back(cpu);
       }
       tallySightings(f.left_labels, fr, open_at, sightings);
+      for (const perception::BollResult& b : fr.bolls) {
+        if (!b.triangulated) continue;
+        ++r.motion_boxes;
+        double nearest = std::numeric_limits<double>::infinity();  // to the nearest boll open at the start
+        for (const auto& [id, at] : open_at) nearest = std::min(nearest, (at - b.position_odom).norm());
+        r.motion_phantoms += !(nearest <= r.reach_causes.match_radius);
+        const double edges[] = {0.02, 0.05, 0.10, 0.20};
+        ++r.motion_error_bins[std::upper_bound(std::begin(edges), std::end(edges), nearest) - std::begin(edges)];
+      }
       if (!fr.ok) continue;
       PendingFrame p;
       p.stamp = stamp;

@@ -142,10 +142,12 @@ int main(int argc, char** argv) {
     double confidence = NAN;
     ros::param::get("/boll_detector/detector/model_weights", weights);
     ros::param::get("/boll_detector/detector/confidence_threshold", confidence);
+    bool motion = false;
+    ros::param::get("/boll_detector/motion/enabled", motion);
     std::printf("conditions: scenario %s (seed %d), sim at %.2fx real time, pose from %s, "
-                "detector %s at confidence %.2f, harvest mode %s; one run\n",
+                "detector %s at confidence %.2f, motion triangulation %s, harvest mode %s; one run\n",
                 scenario.substr(scenario.find_last_of('/') + 1).c_str(), world.seed, rtf, nav.pose_topic.c_str(),
-                weights.c_str(), confidence, harvest.harvest.mode.c_str());
+                weights.c_str(), confidence, motion ? "on" : "off", harvest.harvest.mode.c_str());
   }
   if (state) {
     const int truth = demo.table(t).picked;

@@ -120,11 +120,12 @@ FrameResult BollPerception::processDetections(double stamp, const std::vector<De
     out.bolls.push_back(b);
     if (p.valid) {
       place(out.bolls.back(), p.point, R_odom * p.covariance * R_odom.transpose());
-    } else {
+    } else if (p.mask_fraction > 0.0) {  // lint in the left view: a boll the right view cannot confirm
       unplaced.push_back(out.bolls.size() - 1);
       MotionBox m;
       m.centre = Eigen::Vector2d(d.box.x + 0.5 * d.box.width, d.box.y + 0.5 * d.box.height);
       m.width = d.box.width;
+      m.height = d.box.height;
       boxes.push_back(m);
     }
   }

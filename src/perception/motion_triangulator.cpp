@@ -93,8 +93,18 @@ MotionFix MotionTriangulator::fix(const RaySet& s, double fx) const {
   }
   depth /= s.rays.size();
   mean_dir.normalize();
-  const double across = depth * params_.pixel_std / fx;
-  const double along = depth * depth * params_.pixel_std / (fx * f.baseline);
+  // The centre noise: pixel_std, or what the views' scatter about their point shows if more.
+  double sum2 = 0.0;
+  for (const Ray& r : s.rays) {
+    const Eigen::Vector3d v = p - r.origin;
+    sum2 += (v - v.dot(r.direction) * r.direction).squaredNorm();
+  }
+  const double scatter = std::sqrt(sum2 / s.rays.size()) * fx / depth;
+  const double pixel = std::max(params_.pixel_std, scatter);
+  const double across = depth * pixel / fx;
+  const double along = depth * depth * pixel / (fx * f.baseline);
+  f.along_std = along;
+  if (!(along <= params_.max_std)) return f;
   f.covariance = across * across * Eigen::Matrix3d::Identity() +
                  (along * along - across * across) * mean_dir * mean_dir.transpose();
   f.point = p;
@@ -117,6 +127,8 @@ std::vector<MotionFix> MotionTriangulator::update(double stamp, const std::vecto
   for (size_t k = 0; k < boxes.size(); ++k) {
     const Eigen::Vector2d& c = boxes[k].centre;
     if (!c.allFinite()) continue;
+    const double w = boxes[k].width, h = boxes[k].height;
+    if (w > 0.0 && h > 0.0 && std::max(w, h) > params_.max_aspect * std::min(w, h)) continue;
     Ray ray;
     ray.angular_size = std::isfinite(boxes[k].width) && boxes[k].width > 0.0 ? boxes[k].width / cam.fx : 0.0;
     ray.origin = odom_from_left.translation();

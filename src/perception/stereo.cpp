@@ -298,7 +298,7 @@ double StereoLocator::disparity(const cv::Mat& left, const cv::Mat& right, const
   if (!params_ok_) return fail(reason, "invalid stereo parameters");
   Patch patch;
   if (!buildPatch(left, box, params_, patch, reason)) return kNaN;
-  if (mask_out) *mask_out = static_cast<double>(patch.pixels.size()) / patch.ellipse.size();
+  if (mask_out) *mask_out = patch.white ? static_cast<double>(patch.pixels.size()) / patch.ellipse.size() : 0.0;
   const double d = params_.method == "zncc" ? znccDisparity(right, patch, params_, score_out, reason)
                                             : sgbmDisparity(left, right, patch, params_, score_out, reason);
   if (!finite(d)) return kNaN;

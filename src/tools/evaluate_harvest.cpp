@@ -212,14 +212,16 @@ int main(int argc, char** argv) {
 
   if (seeds < 1 || seeds > 1000) return usage("--seeds must be 1..1000");
   std::printf("evaluate harvest: conditions: %s, seeds %d..%d, lock-step; pose for steering and tracking: the "
-              "simulator's true pose%s; detector: %s (confidence %.2f, NMS %.2f, box voting %s)\n",
+              "simulator's true pose%s; detector: %s (confidence %.2f, NMS %.2f, box voting %s); motion "
+              "triangulation %s\n",
               scenario.c_str(), world.seed, world.seed + seeds - 1,
               opt.pose_noise > 0.0 ? (" + Gaussian noise " + std::to_string(opt.pose_noise) + " m").c_str() : "",
               opt.truth_detections ? "none (the renderer's truth boxes)" : det.perception.detector.model_weights.c_str(),
               det.perception.detector.confidence_threshold, det.perception.detector.nms_threshold,
               det.perception.detector.box_voting_iou > 0.0
                   ? ("at IoU " + std::to_string(det.perception.detector.box_voting_iou).substr(0, 4)).c_str()
-                  : "off");
+                  : "off",
+              det.perception.motion.enabled ? "on" : "off");
   if (!sets.empty()) {
     std::printf("evaluate harvest: overrides:");
     for (const auto& s : sets) std::printf(" %s", s.c_str());
@@ -286,9 +288,14 @@ int main(int argc, char** argv) {
                 r.finished ? "FINISHED" : "NOT finished", r.final_state.c_str(), r.message.c_str(), r.duration,
                 r.status.bolls_picked, r.picking.picked, r.status.bolls_dropped, r.status.bolls_uncertain,
                 r.status.bolls_failed, r.status.bolls_attempted, r.status.bolls_detected);
-    std::printf("perception: %d frames, %.1f ms per frame (detector + stereo + tracker); %d transitions; "
-                "run took %.1f s of CPU (%.1fx real time)\n",
-                r.frames, r.perception_ms, r.transitions, r.wall_seconds,
+    char phantoms[200] = "";
+    const auto& e = r.motion_error_bins;
+    std::snprintf(phantoms, sizeof phantoms,
+                  " (nearest boll < 2 / 5 / 10 / 20 cm / farther: %d / %d / %d / %d / %d; %d more than %.0f mm from "
+                  "every boll)", e[0], e[1], e[2], e[3], e[4], r.motion_phantoms, 1e3 * r.reach_causes.match_radius);
+    std::printf("perception: %d frames, %.1f ms per frame (detector + stereo + tracker); %d boxes placed from the "
+                "camera's motion%s; %d transitions; run took %.1f s of CPU (%.1fx real time)\n",
+                r.frames, r.perception_ms, r.motion_boxes, phantoms, r.transitions, r.wall_seconds,
                 r.wall_seconds > 0 ? r.duration / r.wall_seconds : 0.0);
     std::fflush(stdout);
     figures.push_back(figuresOf(wk.seed, r));

@@ -14,6 +14,12 @@ using namespace cotton_rover::perception;
 
 namespace {
 
+MotionTriangulationParams on() {
+  MotionTriangulationParams p;
+  p.enabled = true;  // off in the shipped configs
+  return p;
+}
+
 StereoCamera camera() {
   StereoCamera c;
   c.fx = c.fy = 700.0;
@@ -42,7 +48,7 @@ MotionBox project(const Eigen::Vector3d& boll, const Eigen::Isometry3d& odom_fro
   const StereoCamera c = camera();
   MotionBox b;
   b.centre = Eigen::Vector2d(c.fx * p.x() / p.z() + c.cx, c.fy * p.y() / p.z() + c.cy);
-  b.width = c.fx * 0.065 / p.norm();
+  b.width = b.height = c.fx * 0.065 / p.norm();
   if (rng) {
     std::normal_distribution<double> n(0.0, noise);
     b.centre += Eigen::Vector2d(n(*rng), n(*rng));
@@ -53,7 +59,7 @@ MotionBox project(const Eigen::Vector3d& boll, const Eigen::Isometry3d& odom_fro
 }  // namespace
 
 TEST(PerceptionMotion, ViewsAlongTheRowPlaceTheBollOnceTheySpanTheBaseline) {
-  MotionTriangulationParams p;  // min_baseline 0.08 m, min_rays 3
+  MotionTriangulationParams p = on();  // min_baseline 0.08 m, min_rays 3, max_std 0.02 m
   MotionTriangulator tri(p);
   const Eigen::Vector3d boll(1.2, 0.35, 0.45);  // 1.4 m below the camera, beside the row line
   MotionFix last;
@@ -65,7 +71,8 @@ TEST(PerceptionMotion, ViewsAlongTheRowPlaceTheBollOnceTheySpanTheBaseline) {
     if (fixes[0].valid && placed_at < 0) placed_at = k;
     last = fixes[0];
   }
-  EXPECT_EQ(placed_at, 3) << "the fourth view spans 0.09 m, the third only 0.06 m";
+  EXPECT_EQ(placed_at, 5) << "the sixth view spans 0.15 m: depth std 1.4^2 x 1 px / (700 x 0.15) = 1.9 cm, within "
+                             "max_std (at 0.12 m it is 2.3 cm)";
   ASSERT_TRUE(last.valid);
   EXPECT_EQ(last.rays, 10);
   EXPECT_NEAR(last.baseline, 0.27, 1e-9);
@@ -78,8 +85,21 @@ TEST(PerceptionMotion, ViewsAlongTheRowPlaceTheBollOnceTheySpanTheBaseline) {
   EXPECT_NEAR(std::sqrt(eig.eigenvalues()(2)), along, 0.15 * along);
 }
 
+TEST(PerceptionMotion, WithoutTheStdLimitTheBaselineAndTheViewCountDecide) {
+  MotionTriangulationParams p = on();
+  p.max_std = 1.0;
+  MotionTriangulator tri(p);
+  const Eigen::Vector3d boll(1.2, 0.35, 0.45);
+  int placed_at = -1;
+  for (int k = 0; k < 6 && placed_at < 0; ++k) {
+    const Eigen::Isometry3d cam = cameraAt(0.4 + 0.03 * k);
+    if (tri.update(0.1 * k, {project(boll, cam)}, camera(), cam)[0].valid) placed_at = k;
+  }
+  EXPECT_EQ(placed_at, 3) << "the fourth view spans 0.09 m, the third only 0.06 m (min_baseline 0.08)";
+}
+
 TEST(PerceptionMotion, NoisyCentresPlaceTheBollWithinTheCapture) {
-  MotionTriangulator tri(MotionTriangulationParams{});
+  MotionTriangulator tri(on());
   std::mt19937 rng(7);
   const Eigen::Vector3d boll(1.0, 0.30, 0.35);
   MotionFix last;
@@ -92,7 +112,7 @@ TEST(PerceptionMotion, NoisyCentresPlaceTheBollWithinTheCapture) {
 }
 
 TEST(PerceptionMotion, TwoBollsInOneFrameStayApart) {
-  MotionTriangulator tri(MotionTriangulationParams{});
+  MotionTriangulator tri(on());
   const Eigen::Vector3d a(1.0, 0.30, 0.40), b(1.06, 0.25, 0.80);
   std::vector<MotionFix> fixes;
   for (int k = 0; k < 8; ++k) {
@@ -110,7 +130,7 @@ TEST(PerceptionMotion, TwoBollsInOneFrameStayApart) {
 }
 
 TEST(PerceptionMotion, AStandingCameraNeverPlacesABoll) {
-  MotionTriangulator tri(MotionTriangulationParams{});
+  MotionTriangulator tri(on());
   const Eigen::Vector3d boll(1.0, 0.30, 0.40);
   const Eigen::Isometry3d cam = cameraAt(0.5);
   for (int k = 0; k < 40; ++k) {
@@ -120,16 +140,16 @@ TEST(PerceptionMotion, AStandingCameraNeverPlacesABoll) {
   EXPECT_EQ(tri.sets(), 1u) << "the same view joins its set, it starts no new one";
   // Driving on after the stand: the views taken before it still count.
   MotionFix f;
-  for (int k = 1; k <= 4; ++k) {
+  for (int k = 1; k <= 6; ++k) {
     const Eigen::Isometry3d moved = cameraAt(0.5 + 0.03 * k);
     f = tri.update(4.0 + 0.1 * k, {project(boll, moved)}, camera(), moved)[0];
   }
   EXPECT_TRUE(f.valid);
-  EXPECT_EQ(f.rays, 5) << "the 40 views from one place are one view";
+  EXPECT_EQ(f.rays, 7) << "the 40 views from one place are one view";
 }
 
 TEST(PerceptionMotion, StaleViewsGoAndStampsMustNotGoBack) {
-  MotionTriangulationParams p;
+  MotionTriangulationParams p = on();
   p.max_age = 1.0;
   MotionTriangulator tri(p);
   const Eigen::Vector3d boll(1.0, 0.30, 0.40);
@@ -152,18 +172,42 @@ TEST(PerceptionMotion, ABoxTooBigOrSmallForABollAtThePointPlacesNothing) {
   // The rays meet, but at that distance the boxes would be a 0.2 m (or a 1 cm) boll: a ghost or
   // a leaf, not a boll.
   for (const double diameter : {0.2, 0.01}) {
-    MotionTriangulator tri(MotionTriangulationParams{});
+    MotionTriangulator tri(on());
     const Eigen::Vector3d boll(1.0, 0.30, 0.40);
     MotionFix f;
     for (int k = 0; k < 6; ++k) {
       const Eigen::Isometry3d cam = cameraAt(0.3 + 0.03 * k);
       MotionBox b = project(boll, cam);
       b.width *= diameter / 0.065;
+      b.height = b.width;
       f = tri.update(0.1 * k, {b}, camera(), cam)[0];
     }
     EXPECT_FALSE(f.valid) << diameter;
     EXPECT_EQ(tri.sets(), 6u) << "no view joins another: each would be a boll of " << diameter << " m";
   }
+}
+
+TEST(PerceptionMotion, AnElongatedBoxIsNotUsed) {
+  // A partly hidden boll's box follows its visible part: 40 x 20 px is not a whole boll.
+  MotionTriangulator tri(on());
+  const Eigen::Vector3d boll(1.0, 0.30, 0.40);
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Isometry3d cam = cameraAt(0.3 + 0.03 * k);
+    MotionBox b = project(boll, cam);
+    b.height = 0.5 * b.width;
+    EXPECT_FALSE(tri.update(0.1 * k, {b}, camera(), cam)[0].valid);
+  }
+  EXPECT_EQ(tri.sets(), 0u);
+}
+
+TEST(PerceptionMotion, OffItPlacesNothing) {
+  MotionTriangulator tri(MotionTriangulationParams{});
+  const Eigen::Vector3d boll(1.0, 0.30, 0.40);
+  for (int k = 0; k < 10; ++k) {
+    const Eigen::Isometry3d cam = cameraAt(0.3 + 0.03 * k);
+    EXPECT_FALSE(tri.update(0.1 * k, {project(boll, cam)}, camera(), cam)[0].valid);
+  }
+  EXPECT_EQ(tri.sets(), 0u);
 }
 
 TEST(PerceptionMotion, BadParametersAreRefused) {

@@ -164,7 +164,7 @@ TEST(Pipeline, ABollHiddenInTheRightViewIsPlacedFromTheLeftCamerasMotion) {
       }
     }
     if (motion) {
-      EXPECT_EQ(placed, 6) << "from the third view on (0.10 m of travel; two span 0.05 m)";
+      EXPECT_EQ(placed, 5) << "from the fourth view on (0.15 m of travel: depth std within motion/max_std)";
       EXPECT_NE(track, 0u) << "and tracked";
     } else {
       EXPECT_EQ(placed, 0) << "without motion/enabled it is never placed";

@@ -10,6 +10,7 @@
 /// Differences from the ROS stack, stated: the pose for steering and tracking is the true one
 /// (optionally with Gaussian noise; the demo runs the EKF), and detections reach the task a fixed
 /// `detection_latency` after their capture.
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <map>
@@ -141,6 +142,10 @@ struct HarvestRunResult {
   double perception_ms = 0.0;    ///< mean CPU time per frame of the perception core [ms]
   double wall_seconds = 0.0;     ///< CPU time of the whole run [s]
   int pick_events = 0;           ///< attempts resolved by the simulator
+  int motion_boxes = 0;          ///< boxes placed from the camera's motion (BollResult::triangulated)
+  int motion_phantoms = 0;       ///< of those, farther than the reach causes' match_radius from every boll open at the start
+  /// Of motion_boxes, by the distance to the nearest boll open at the start: < 0.02, < 0.05, < 0.10, < 0.20 m, farther.
+  std::array<int, 5> motion_error_bins{};
   ReachCauses reach_causes;      ///< why the bolls never reached were not
   int transitions = 0;
   std::vector<task::TransitionRecord> log;

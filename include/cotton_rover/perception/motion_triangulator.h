@@ -24,20 +24,23 @@
 namespace cotton_rover {
 namespace perception {
 
-/// Settings (group "motion" of config/boll_detector.yaml).
+/// Settings (group "motion" of config/boll_detector.yaml).  A set places its boll once it has
+/// min_rays views spanning min_baseline and its position along the views is within max_std.
 struct MotionTriangulationParams {
-  bool enabled = true;          ///< place the boxes stereo fails on from the camera's motion
+  bool enabled = false;         ///< place the boxes stereo fails on from the camera's motion
   double min_baseline = 0.08;   ///< [m] camera travel a set's rays must span before it places a boll
   int min_rays = 3;             ///< rays a set needs before it places a boll
   double gate = 0.015;          ///< [m] a ray joins a set when every ray passes this close to their point
   double angle_gate = 0.01;     ///< [rad] before a set spans 0.02 m: a ray this close to its last ray joins it
   double max_age = 2.0;         ///< [s] a set with no new ray for this long is dropped
   int max_rays = 30;            ///< a set keeps this many rays (the oldest go)
-  double pixel_std = 1.0;       ///< [px] box-centre noise, for the covariance
+  double pixel_std = 1.0;       ///< [px] box-centre noise (at least; more if the views scatter more)
+  double max_std = 0.02;        ///< [m] a point less certain than this along the views places nothing yet
   double min_depth = 0.3;       ///< [m] a point nearer than this to a camera centre is rejected
   double max_depth = 3.0;       ///< [m] a point farther than this from a camera centre is rejected
   double min_diameter = 0.03;   ///< [m] a point at which the box would be a smaller boll is rejected
   double max_diameter = 0.12;   ///< [m] a point at which the box would be a larger boll is rejected
+  double max_aspect = 1.25;     ///< a box longer than this times its width (or wider) is not used: a partly hidden boll
 
   template <class V>
   void visit(V& v) {
@@ -53,13 +56,19 @@ struct MotionTriangulationParams {
              "while a boll's views come from within 0.02 m: a view this close in direction to the last joins them");
     v.number("max_age", max_age, 0.1, 60.0, "s", "a boll's views with no new one for this long are dropped");
     v.integer("max_rays", max_rays, 2, 1000, "views", "views kept per boll (the oldest go)");
-    v.number("pixel_std", pixel_std, 0.01, 50.0, "px", "box-centre noise, for the covariance");
+    v.number("pixel_std", pixel_std, 0.01, 50.0, "px",
+             "box-centre noise for the covariance (at least: the views' scatter about their point, if larger)");
+    v.number("max_std", max_std, 0.001, 1.0, "m",
+             "views place a boll only once its position along them is this certain (distance^2 x noise / (fx x baseline))");
     v.number("min_depth", min_depth, 0.05, 10.0, "m", "a point nearer than this to a camera centre is rejected");
     v.number("max_depth", max_depth, 0.1, 50.0, "m", "a point farther than this from a camera centre is rejected");
     v.number("min_diameter", min_diameter, 0.0, 1.0, "m",
              "a point at which a view's box would be a boll smaller than this is rejected (box width x distance / fx)");
     v.number("max_diameter", max_diameter, 0.001, 2.0, "m",
              "a point at which a view's box would be a boll larger than this is rejected");
+    v.number("max_aspect", max_aspect, 1.0, 10.0, "1",
+             "a box more elongated than this (long side / short side) is not used: the box of a partly hidden "
+             "boll follows its visible part, whose centre drifts as the rover moves");
   }
   std::vector<std::string> validate() const;
 };
@@ -68,6 +77,7 @@ struct MotionTriangulationParams {
 struct MotionBox {
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();  ///< left image [px]
   double width = 0.0;                                ///< [px]; 0 = unknown (no size check)
+  double height = 0.0;                               ///< [px]; 0 = unknown (no shape check)
 };
 
 /// What the triangulator made of one box.
@@ -76,6 +86,7 @@ struct MotionFix {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();          ///< odom [m]
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity(); ///< odom [m^2]
   double baseline = 0.0;                                    ///< camera travel its views span [m]
+  double along_std = 0.0;                                   ///< its position's std along the views [m]
   int rays = 0;                                             ///< views of it so far
 };
 

@@ -131,7 +131,7 @@ struct StereoPoint {
   bool valid = false;
   double disparity = 0.0;   ///< [px] sub-pixel
   double score = 0.0;       ///< sgbm: share of boll pixels agreeing; zncc: ZNCC at the peak
-  double mask_fraction = 0.0;  ///< share of the ellipse pixels used (white ones)
+  double mask_fraction = 0.0;  ///< share of the ellipse pixels that are lint-white and used; 0 = too few (all matched)
   double depth = 0.0;       ///< [m] of the matched surface, f B / d
   Eigen::Vector3d point = Eigen::Vector3d::Zero();         ///< centroid, left optical frame [m]
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();    ///< [m^2]
