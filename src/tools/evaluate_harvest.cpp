@@ -102,6 +102,12 @@ struct SeedFigures {
   double asr = 0.0, mrr = 0.0, mrr_reachable = 0.0, seconds_per_boll = 0.0;
   double count_error = 0.0;  ///< |machine's picked - true picked| / true picked (0 when both are 0)
   bool finished = false;
+  int reachable = 0;         ///< bolls inside the workspace
+  int never_in_view = -1;    ///< of those, never reached and never visible >= 0.3 in a left frame (-1: no labels)
+  /// MRR of the reachable bolls had every one in view been reached (-1: no labels).
+  double mrrInViewBound() const {
+    return never_in_view >= 0 && reachable > 0 ? 1.0 - static_cast<double>(never_in_view) / reachable : -1.0;
+  }
 };
 
 SeedFigures figuresOf(int seed, const ev::HarvestRunResult& r) {
@@ -117,6 +123,8 @@ SeedFigures figuresOf(int seed, const ev::HarvestRunResult& r) {
   const int diff = std::abs(f.machine_picked - f.picked);
   f.count_error = f.picked > 0 ? static_cast<double>(diff) / f.picked : (diff > 0 ? 1.0 : 0.0);
   f.finished = r.finished;
+  f.reachable = r.picking.reachable;
+  f.never_in_view = r.reach_causes.never_in_view;
   return f;
 }
 
@@ -126,7 +134,8 @@ std::string figuresJson(const SeedFigures& f, bool with_seed) {
     << ", \"seconds_per_boll\": " << f.seconds_per_boll << ", \"count_error\": " << f.count_error;
   if (with_seed)
     o << ", \"seed\": " << f.seed << ", \"bolls_present\": " << f.present << ", \"bolls_picked\": " << f.picked
-      << ", \"machine_picked\": " << f.machine_picked << ", \"finished\": " << (f.finished ? "true" : "false");
+      << ", \"machine_picked\": " << f.machine_picked << ", \"finished\": " << (f.finished ? "true" : "false")
+      << ", \"bolls_reachable\": " << f.reachable << ", \"never_in_view\": " << f.never_in_view;
   o << "}";
   return o.str();
 }
@@ -322,6 +331,18 @@ int main(int argc, char** argv) {
   if (seeds > 1) {
     printSeedRow("mean", mean, false);
     printSeedRow("worst", worst, false);
+  }
+  if (figures.front().never_in_view >= 0) {
+    // What this camera allows: the bolls never in view in any frame count against every policy.
+    double sum = 0.0, low = 1.0;
+    std::printf("MRR reachable had every boll in view been reached (the bolls never visible >= 0.3 in a left "
+                "frame are the rest) [%%]:");
+    for (const auto& f : figures) {
+      std::printf(" %.1f", 100.0 * f.mrrInViewBound());
+      sum += f.mrrInViewBound() / seeds;
+      low = std::min(low, f.mrrInViewBound());
+    }
+    std::printf("; mean %.1f, worst %.1f\n", 100.0 * sum, 100.0 * low);
   }
   if (!json.empty()) {
     std::ofstream o(json);
