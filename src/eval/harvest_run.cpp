@@ -3,6 +3,7 @@
 
 #include "cotton_rover/control/field_path.h"
 #include "cotton_rover/eval/navigation_run.h"
+#include "cotton_rover/perception/nms.h"
 
 #include <algorithm>
 #include <chrono>
@@ -167,8 +168,7 @@ void tallySightings(const std::vector<sim::BollLabel>& labels, const perception:
     const perception::BollResult* best = nullptr;
     double best_iou = 0.0;
     for (const perception::BollResult& b : result.bolls) {
-      const double inter = (b.box & l.box).area();
-      const double iou = inter > 0.0 ? inter / (b.box.area() + l.box.area() - inter) : 0.0;
+      const double iou = perception::iou(b.box, l.box);
       if (iou > best_iou) best = &b, best_iou = iou;
     }
     if (!best || best_iou < 0.5) continue;

@@ -85,25 +85,21 @@ MotionFix MotionTriangulator::fix(const RaySet& s, double fx) const {
   Eigen::Vector3d p;
   if (!solve(s.rays, nullptr, p) || !(residual(s.rays, nullptr, p) <= params_.gate)) return f;
   // Across the rays: the pixel noise at the boll's distance; along them: over the baseline.
+  // The centre noise: pixel_std, or what the views' scatter about their point shows if more.
   Eigen::Vector3d mean_dir = Eigen::Vector3d::Zero();
-  double depth = 0.0;
+  double depth = 0.0, sum2 = 0.0;
   for (const Ray& r : s.rays) {
+    const Eigen::Vector3d v = p - r.origin;
     mean_dir += r.direction;
-    depth += (p - r.origin).norm();
+    depth += v.norm();
+    sum2 += (v - v.dot(r.direction) * r.direction).squaredNorm();
   }
   depth /= s.rays.size();
   mean_dir.normalize();
-  // The centre noise: pixel_std, or what the views' scatter about their point shows if more.
-  double sum2 = 0.0;
-  for (const Ray& r : s.rays) {
-    const Eigen::Vector3d v = p - r.origin;
-    sum2 += (v - v.dot(r.direction) * r.direction).squaredNorm();
-  }
   const double scatter = std::sqrt(sum2 / s.rays.size()) * fx / depth;
   const double pixel = std::max(params_.pixel_std, scatter);
   const double across = depth * pixel / fx;
   const double along = depth * depth * pixel / (fx * f.baseline);
-  f.along_std = along;
   if (!(along <= params_.max_std)) return f;
   f.covariance = across * across * Eigen::Matrix3d::Identity() +
                  (along * along - across * across) * mean_dir * mean_dir.transpose();
@@ -130,7 +126,7 @@ std::vector<MotionFix> MotionTriangulator::update(double stamp, const std::vecto
     const double w = boxes[k].width, h = boxes[k].height;
     if (w > 0.0 && h > 0.0 && std::max(w, h) > params_.max_aspect * std::min(w, h)) continue;
     Ray ray;
-    ray.angular_size = std::isfinite(boxes[k].width) && boxes[k].width > 0.0 ? boxes[k].width / cam.fx : 0.0;
+    ray.angular_size = std::isfinite(w) && w > 0.0 ? w / cam.fx : 0.0;
     ray.origin = odom_from_left.translation();
     ray.direction = (odom_from_left.linear() * Eigen::Vector3d((c.x() - cam.cx) / cam.fx, (c.y() - cam.cy) / cam.fy, 1.0))
                         .normalized();

@@ -86,7 +86,6 @@ struct MotionFix {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();          ///< odom [m]
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity(); ///< odom [m^2]
   double baseline = 0.0;                                    ///< camera travel its views span [m]
-  double along_std = 0.0;                                   ///< its position's std along the views [m]
   int rays = 0;                                             ///< views of it so far
 };
 
