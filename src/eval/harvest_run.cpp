@@ -1,5 +1,6 @@
 // The whole harvest in lock-step (see harvest_run.h).
 #include "cotton_rover/eval/harvest_run.h"
+#include "cotton_rover/localization/sim_inputs.h"
 
 #include "cotton_rover/control/field_path.h"
 #include "cotton_rover/eval/navigation_run.h"
@@ -280,6 +281,26 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
   std::mt19937_64 rng(opt.noise_seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
   const double period = 1.0 / nav.update_rate;
+  // Localisation in the loop: the filters run from power-up and the rover waits, standing, for the
+  // first fused fix, as the navigation node waits for its pose (navigation_run.cpp does the same).
+  std::unique_ptr<localization::SimLocalizer> localizer;
+  if (opt.localization) {
+    localizer = std::make_unique<localization::SimLocalizer>(*opt.localization, wp, opt.wheel_odometry);
+    Eigen::Vector3d est;
+    while (!localizer->pose(world.time(), est)) {
+      if (world.time() > opt.localization_warmup)
+        throw std::runtime_error("localisation gave no pose within " + std::to_string(opt.localization_warmup) +
+                                 " s (no fix fused)");
+      localizer->add(world.drainImu(), world.drainGps(), world.drainDriveStatus());
+      world.drainCameraFrames();
+      world.drainManipulatorStatus();
+      world.drainPickEvents();
+      world.advance(period);
+    }
+  }
+  common::Pose2D estimate;    // the global filter's last good pose
+  double pose_time = world.time();
+  std::vector<double> steering_errors;
   const double t0 = world.time();
   PathErrorTracker tracker(path, nav.navigator.pursuit.acquire_heading);
   std::vector<ErrorSample> samples;
@@ -320,22 +341,49 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
       if (opt.keep_log) r.sim_picks.insert(r.sim_picks.end(), picks.begin(), picks.end());
     }
 
+    // The pose: the filters' estimates (localisation in the loop) or the true one.  The tracker
+    // works in odom; the truth (map) is compared with its positions through map->odom.
+    Eigen::Isometry3d odom_from_base = truth.base_in_map;
+    Eigen::Isometry3d map_from_odom = Eigen::Isometry3d::Identity();
+    if (localizer) {
+      localizer->add(imu, gps, drive_statuses);
+      Eigen::Vector3d est;
+      if (localizer->pose(t, est)) {  // predicts both filters to t
+        estimate.x = est.x();
+        estimate.y = est.y();
+        estimate.yaw = est.z();
+        pose_time = t;
+      }
+      odom_from_base = localizer->filter().odomToBase();
+      map_from_odom = localizer->filter().mapToOdom();
+    }
+    std::map<uint32_t, Eigen::Vector3d> open_in_odom;  // with localisation: the truth in the tracker's frame
+    if (localizer) {
+      const Eigen::Isometry3d odom_from_map = map_from_odom.inverse();
+      for (const auto& [id, at] : open_at) open_in_odom[id] = odom_from_map * at;
+    }
+    const std::map<uint32_t, Eigen::Vector3d>& truth_in_odom = localizer ? open_in_odom : open_at;
+
     // Perception on every new frame, with the (optionally noisy) pose of the rover at capture.
     const std::vector<sim::StereoFrame> frames = world.drainCameraFrames();
     frame_results.clear();
     frame_seconds.clear();
     for (const sim::StereoFrame& f : frames) {
-      Eigen::Isometry3d map_from_base = truth.base_in_map;
-      if (opt.pose_noise > 0.0)
-        map_from_base.translation() += opt.pose_noise * Eigen::Vector3d(gauss(rng), gauss(rng), 0.0);
+      Eigen::Isometry3d odom_from_frame_base = odom_from_base;
+      if (!localizer && opt.pose_noise > 0.0)
+        odom_from_frame_base.translation() += opt.pose_noise * Eigen::Vector3d(gauss(rng), gauss(rng), 0.0);
+      if (!odom_from_frame_base.matrix().allFinite()) {
+        ++r.frames_without_pose;  // the node drops a frame without a transform the same way
+        continue;
+      }
       const double stamp = f.stamp_ns * 1e-9;
       const auto c0 = std::chrono::steady_clock::now();
-      const Eigen::Isometry3d map_from_left = map_from_base * base_from_left;
+      const Eigen::Isometry3d odom_from_left = odom_from_frame_base * base_from_left;
       const perception::FrameResult fr =
           opt.truth_detections
               ? perception.processDetections(stamp, truthDetections(f, opt.truth_min_visible), f.left, f.right, cam,
-                                             map_from_left, manip_from_left)
-              : perception.process(stamp, f.left, f.right, cam, map_from_left, manip_from_left);
+                                             odom_from_left, manip_from_left)
+              : perception.process(stamp, f.left, f.right, cam, odom_from_left, manip_from_left);
       const double cpu = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
       perception_seconds += cpu;
       ++r.frames;
@@ -343,12 +391,12 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
         frame_results.push_back(fr);
         frame_seconds.push_back(cpu);
       }
-      tallySightings(f.left_labels, fr, open_at, sightings);
+      tallySightings(f.left_labels, fr, truth_in_odom, sightings);
       for (const perception::BollResult& b : fr.bolls) {
         if (!b.triangulated) continue;
         ++r.motion_boxes;
         double nearest = std::numeric_limits<double>::infinity();  // to the nearest boll open at the start
-        for (const auto& [id, at] : open_at) nearest = std::min(nearest, (at - b.position_odom).norm());
+        for (const auto& [id, at] : truth_in_odom) nearest = std::min(nearest, (at - b.position_odom).norm());
         r.motion_phantoms += !(nearest <= r.reach_causes.match_radius);
         const double edges[] = {0.02, 0.05, 0.10, 0.20};
         ++r.motion_error_bins[std::upper_bound(std::begin(edges), std::end(edges), nearest) - std::begin(edges)];
@@ -363,7 +411,7 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
         const auto& bolls = world.field().bolls();
         for (size_t i = 0; i < bolls.size(); ++i) {
           if (start_states[i] != sim::BollState::kOpen) continue;
-          const double d = (bolls[i].position - b.position_odom).norm();
+          const double d = (bolls[i].position - map_from_odom * b.position_odom).norm();
           if (d <= match) tracks_at[bolls[i].id].insert(b.track_id);
           nearest_track[i] = std::min(nearest_track[i], d);
         }
@@ -381,15 +429,16 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
       pending.pop_front();
     }
 
-    // Steering on the (noisy) true pose.
+    // Steering on the global filter's pose, or on the (noisy) true one.
     control::NavigatorInput ni;
     ni.time = t;
-    ni.pose = truth.drive.front;
-    if (opt.pose_noise > 0.0) {
+    ni.pose = localizer ? estimate : truth.drive.front;  // the last good estimate: the navigator judges its age
+    if (!localizer && opt.pose_noise > 0.0) {
       ni.pose.x += opt.pose_noise * gauss(rng);
       ni.pose.y += opt.pose_noise * gauss(rng);
     }
-    ni.pose_time = t;
+    ni.pose_time = localizer ? pose_time : t;
+    if (localizer) steering_errors.push_back(std::hypot(ni.pose.x - truth.drive.front.x, ni.pose.y - truth.drive.front.y));
     if (have_drive) {
       ni.speed = drive.speed;
       ni.odometer = nav.encoder.odometer(drive.encoder_left_ticks, drive.encoder_right_ticks);
@@ -500,6 +549,8 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
     world.advance(period);
   }
   r.navigation = segmentTable(samples, *path);
+  r.localization = localizer != nullptr;
+  r.steering_pose_error = computeStats(steering_errors);
   r.log = machine.transitionLog();
   r.transitions = static_cast<int>(r.log.size());
   if (!opt.keep_log) r.log.clear();

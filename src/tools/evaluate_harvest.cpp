@@ -4,8 +4,9 @@
 // navigation table, from the simulator's ground truth.
 //
 //   evaluate_harvest [--scenario FILE] [--navigation FILE] [--detector FILE] [--harvest FILE]
-//       [--set key=value]... [--json OUT] [--timeout S] [--latency S] [--pose-noise M]
-//       [--truth-detections] [--log] [--seeds N] [--record DIR [--record-images HZ]]
+//       [--set key=value]... [--json OUT] [--timeout S] [--latency S] [--pose filter|truth]
+//       [--localization FILE] [--pose-noise M] [--truth-detections] [--log] [--seeds N]
+//       [--record DIR [--record-images HZ]]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -24,6 +25,7 @@
 #include "cotton_rover/eval/harvest_run.h"
 #include "cotton_rover/eval/navigation_run.h"
 #include "cotton_rover/eval/override_reader.h"
+#include "cotton_rover/localization/dual_filter.h"
 #include "cotton_rover/perception/detector_config.h"
 #include "cotton_rover/task/harvest_config.h"
 
@@ -44,8 +46,9 @@ int usage(const std::string& error) {
   if (!error.empty()) std::cerr << "evaluate harvest: " << error << "\n";
   std::cerr << "usage: evaluate harvest [--scenario FILE] [--navigation FILE] [--detector FILE]\n"
                "         [--harvest FILE] [--set key=value]... [--json OUT] [--timeout S]\n"
-               "         [--latency S] [--pose-noise M] [--lead-in M] [--truth-detections] [--log]\n"
-               "         [--seeds N] [--record DIR [--record-images HZ]]\n"
+               "         [--latency S] [--pose filter|truth] [--localization FILE] [--pose-noise M]\n"
+               "         [--lead-in M] [--truth-detections] [--log] [--seeds N]\n"
+               "         [--record DIR [--record-images HZ]]\n"
                "  --scenario    simulator scenario (default config/scenarios/paper_picking.yaml)\n"
                "  --navigation  navigation parameters (default config/navigation.yaml); the path is\n"
                "                generated from the scenario's rows\n"
@@ -55,6 +58,12 @@ int usage(const std::string& error) {
                "                detector/detector/confidence_threshold=0.4), navigation/<key>,\n"
                "                scenario/<key> (e.g. scenario/seed=7)\n"
                "  --latency     capture-to-task delay of the detections [s] (default 0.1)\n"
+               "  --pose        filter (default): the dual EKF in the loop on the simulated IMUs, encoders\n"
+               "                and RTK fixes, as on the rover (steer on the global filter, track in the\n"
+               "                local filter's odom); truth: the simulator's true pose\n"
+               "  --localization  localisation parameters with --pose filter (default\n"
+               "                config/localization.yaml; /wheel_odom from config/wheel_odometry.yaml)\n"
+               "  --pose-noise  with --pose truth: Gaussian noise on the true pose [m] (default 0)\n"
                "  --lead-in     path before the first row [m] (default 1.2: the rover starts 1 m before it)\n"
                "  --truth-detections  the renderer's boxes of the open bolls (visible >= 0.3) instead\n"
                "                of the detector (stereo and tracker still run): fast tuning runs\n"
@@ -163,6 +172,7 @@ int main(int argc, char** argv) {
   int seeds = 1;
   std::string record_dir;
   double record_images = 0.0;
+  std::string pose = "filter", localization_file = defaultFile("config/localization.yaml");
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const auto next = [&](std::string& out) {
@@ -180,6 +190,8 @@ int main(int argc, char** argv) {
     else if (a == "--timeout" && next(v)) opt.timeout = std::stod(v);
     else if (a == "--latency" && next(v)) opt.detection_latency = std::stod(v);
     else if (a == "--pose-noise" && next(v)) opt.pose_noise = std::stod(v);
+    else if (a == "--pose" && next(v)) pose = v;
+    else if (a == "--localization" && next(v)) localization_file = v;
     else if (a == "--log") print_log = opt.label_frames = true;
     else if (a == "--truth-detections") opt.truth_detections = true;
     else if (a == "--lead-in" && next(v)) lead_in = std::stod(v);
@@ -189,6 +201,34 @@ int main(int argc, char** argv) {
     else if (a == "-h" || a == "--help") return usage("");
     else return usage("unknown or incomplete argument " + a);
   }
+
+  if (pose != "filter" && pose != "truth") return usage("--pose must be filter or truth");
+  if (pose == "filter" && opt.pose_noise > 0.0) return usage("--pose-noise needs --pose truth");
+  cotton_rover::localization::LocalizationParams localization;
+  if (pose == "filter") {
+    try {
+      const std::string wheel_file = defaultFile("config/wheel_odometry.yaml");
+      std::vector<std::string> e = cm::loadParams(cm::YamlParamReader::fromFile(localization_file), localization);
+      for (auto& x : e) x = localization_file + ": " + x;
+      for (const auto& x : cm::loadParams(cm::YamlParamReader::fromFile(wheel_file), opt.wheel_odometry))
+        e.push_back(wheel_file + ": " + x);
+      if (!e.empty()) {
+        std::cerr << "evaluate harvest: bad localisation parameters:\n" << cm::joinErrors(e) << "\n";
+        return 1;
+      }
+    } catch (const std::exception& ex) {
+      std::cerr << "evaluate harvest: " << ex.what() << "\n";
+      return 1;
+    }
+    opt.localization = &localization;
+  }
+  const std::string pose_text =
+      pose == "filter" ? "the dual EKF's (localisation in the loop: " + localization_file +
+                             "; steered on the global filter, tracked in the local filter's odom)"
+                       : "the simulator's true pose" +
+                             (opt.pose_noise > 0.0 ? " + Gaussian noise " + std::to_string(opt.pose_noise) + " m"
+                                                   : std::string());
+  const std::string pose_short = pose == "filter" ? "pose: dual EKF" : "pose: true";
 
   std::map<std::string, std::string> all;
   std::string error;
@@ -220,11 +260,9 @@ int main(int argc, char** argv) {
   const ev::ReachEnvelope reach = ev::reachEnvelopeFor(world, harvest.harvest);
 
   if (seeds < 1 || seeds > 1000) return usage("--seeds must be 1..1000");
-  std::printf("evaluate harvest: conditions: %s, seeds %d..%d, lock-step; pose for steering and tracking: the "
-              "simulator's true pose%s; detector: %s (confidence %.2f, NMS %.2f, box voting %s); motion "
-              "triangulation %s\n",
-              scenario.c_str(), world.seed, world.seed + seeds - 1,
-              opt.pose_noise > 0.0 ? (" + Gaussian noise " + std::to_string(opt.pose_noise) + " m").c_str() : "",
+  std::printf("evaluate harvest: conditions: %s, seeds %d..%d, lock-step; pose for steering and tracking: "
+              "%s; detector: %s (confidence %.2f, NMS %.2f, box voting %s); motion triangulation %s\n",
+              scenario.c_str(), world.seed, world.seed + seeds - 1, pose_text.c_str(),
               opt.truth_detections ? "none (the renderer's truth boxes)" : det.perception.detector.model_weights.c_str(),
               det.perception.detector.confidence_threshold, det.perception.detector.nms_threshold,
               det.perception.detector.box_voting_iou > 0.0
@@ -263,7 +301,7 @@ int main(int argc, char** argv) {
       r = ev::runHarvest(wk, nav, path, det.perception, harvest.harvest, reach, ok);
       if (recorder) {
         std::vector<std::string> fields{"scenario: \"" + scenario + "\"", "seed: " + std::to_string(wk.seed),
-                                        "pose_source: truth", std::string("detector: \"") +
+                                        std::string("pose_source: ") + (pose == "filter" ? "global_filter" : "truth"), std::string("detector: \"") +
                                             (opt.truth_detections ? "truth" : det.perception.detector.model_weights) + "\""};
         for (const auto& s : sets) fields.push_back("# --set " + s);
         recorder->finish(r, {scenario, nav_file, det_file, harvest_file}, fields);
@@ -290,8 +328,13 @@ int main(int argc, char** argv) {
     std::printf("\n%s", ev::formatPickingTable(r.picking).c_str());
     std::printf("%s", ev::formatReachCauses(r.reach_causes, r.picking.present).c_str());
     if (print_log) std::printf("%s", ev::formatUnreachedBolls(r.reach_causes).c_str());
-    std::printf("\nNavigation: absolute path error [m] of the true base_link (steered on the true pose)\n%s",
-                ev::formatTable2(r.navigation).c_str());
+    std::printf("\nNavigation: absolute path error [m] of the true base_link (steered on %s)\n%s",
+                r.localization ? "the global filter's pose" : "the true pose", ev::formatTable2(r.navigation).c_str());
+    if (r.localization)
+      std::printf("localisation in the loop: |steering pose - true base_link| mean %.3f m, max %.3f m over %zu steps; "
+                  "%d frames dropped without a finite odom pose\n",
+                  r.steering_pose_error.mean, r.steering_pose_error.max, r.steering_pose_error.count,
+                  r.frames_without_pose);
     std::printf("\nharvest: %s (state %s: %s) after %.1f s of sim time; the machine counted %u picked (true: %d), "
                 "%u dropped, %u uncertain, %u failed, %u attempted of %u detected\n",
                 r.finished ? "FINISHED" : "NOT finished", r.final_state.c_str(), r.message.c_str(), r.duration,
@@ -324,9 +367,9 @@ int main(int argc, char** argv) {
     worst.seconds_per_boll = std::max(worst.seconds_per_boll, f.seconds_per_boll);
     worst.count_error = std::max(worst.count_error, f.count_error);
   }
-  std::printf("\nPicking over %d seed(s) (lock-step, true pose, ground truth; \"machine\" = the harvest's own "
-              "bolls_picked)\n  %-6s %7s %7s %8s %11s  %8s  %8s  %11s  %8s\n",
-              seeds, "seed", "present", "picked", "machine", "count err", "ASR", "MRR", "MRR reach", "s/boll");
+  std::printf("\nPicking over %d seed(s) (lock-step, %s, detector: %s; figures from the ground truth; \"machine\" "
+              "= the harvest's own bolls_picked)\n  %-6s %7s %7s %8s %11s  %8s  %8s  %11s  %8s\n",
+              seeds, pose_short.c_str(), opt.truth_detections ? "truth boxes" : cotton_rover::tools::baseName(det.perception.detector.model_weights).c_str(), "seed", "present", "picked", "machine", "count err", "ASR", "MRR", "MRR reach", "s/boll");
   for (const auto& f : figures) printSeedRow(std::to_string(f.seed).c_str(), f, true);
   if (seeds > 1) {
     printSeedRow("mean", mean, false);
@@ -370,7 +413,10 @@ int main(int argc, char** argv) {
       << ",\n  \"frames\": " << r.frames << ",\n  \"perception_ms\": " << r.perception_ms
       << ",\n  \"machine_picked\": " << r.status.bolls_picked << ",\n  \"machine_dropped\": " << r.status.bolls_dropped
       << ",\n  \"machine_uncertain\": " << r.status.bolls_uncertain << ",\n  \"wall_seconds\": " << r.wall_seconds
-      << ",\n  \"pose_source\": \"true" << (opt.pose_noise > 0.0 ? " + noise" : "") << "\""
+      << ",\n  \"pose_source\": \"" << (pose == "filter" ? "global_filter" : "ground_truth")
+      << (opt.pose_noise > 0.0 ? " + noise" : "") << "\""
+      << ",\n  \"steering_pose_error_mean\": " << r.steering_pose_error.mean
+      << ",\n  \"steering_pose_error_max\": " << r.steering_pose_error.max
       << ",\n  \"detector\": " << jsonString(opt.truth_detections ? "truth" : det.perception.detector.model_weights)
       << ",\n  \"never_reached\": {\"total\": " << r.reach_causes.never_reached
       << ", \"outside_workspace\": " << r.reach_causes.outside_workspace

@@ -32,6 +32,12 @@ inline std::string dirName(std::string f) {
   return slash == std::string::npos ? "." : f.substr(0, slash);
 }
 
+/// The file name part of a path (after the last slash).
+inline std::string baseName(const std::string& f) {
+  const size_t slash = f.find_last_of('/');
+  return slash == std::string::npos ? f : f.substr(slash + 1);
+}
+
 /// A default relative to the working directory, else to the source tree.
 inline std::string defaultFile(const std::string& rel) {
 #ifdef COTTON_ROVER_SOURCE_DIR

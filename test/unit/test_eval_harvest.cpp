@@ -1,9 +1,17 @@
 // The lock-step harvest's ground-truth detections (evaluate_harvest --truth-detections): which
-// renderer labels become detector boxes; the causes of the bolls never reached.
+// renderer labels become detector boxes; the causes of the bolls never reached; a short run with
+// the EKF in the loop.
 #include <gtest/gtest.h>
 
-#include "cotton_rover/eval/harvest_run.h"
+#include <memory>
 
+#include "cotton_rover/common/yaml_param_reader.h"
+#include "cotton_rover/eval/harvest_run.h"
+#include "cotton_rover/perception/detector_config.h"
+#include "cotton_rover/sim/scenario_file.h"
+#include "cotton_rover/task/harvest_config.h"
+
+namespace cm = cotton_rover::common;
 namespace ev = cotton_rover::eval;
 namespace cs = cotton_rover::sim;
 
@@ -137,4 +145,54 @@ TEST(EvalHarvest, SightingsTellNeverInViewFromMissedByStereoOrTracking) {
   EXPECT_TRUE(std::isinf(s[3].medianError()));
   EXPECT_EQ(s[4].in_view, 0) << "visible 0.2: not in view";
   EXPECT_DOUBLE_EQ(s[4].max_visible, 0.2);
+}
+
+// The lock-step harvest with the dual EKF in the loop (evaluate harvest --pose filter): the rover
+// waits for the first fused fix, steers on the global filter's estimate (not the truth: the error is
+// not zero), the tracker works in the local filter's odom frame, and the bolls are still tracked
+// where they are (matched to the truth through the filters' map->odom) and picked, with the
+// machine's count the true one.
+TEST(EvalHarvest, TheEkfInTheLoopTracksAndPicksTheBollsWhereTheyAre) {
+  const std::string dir = std::string(COTTON_ROVER_SOURCE_DIR) + "/config/";
+  cs::WorldParams world;
+  ASSERT_TRUE(cs::loadScenarioFile(dir + "scenarios/paper_picking.yaml", world).empty());
+  world.field.row_length = 0.8;
+  world.start_pose = {-1.0, 0.06, 0.02};
+  // Half the ZED's resolution: the same geometry at a quarter of the rendering.
+  world.camera.width = 640;
+  world.camera.height = 360;
+  world.camera.fx = world.camera.fy = 350.0;
+  world.camera.cx = 320.0;
+  world.camera.cy = 180.0;
+  cotton_rover::control::NavigationConfig nav;
+  ASSERT_TRUE(cm::loadParams(cm::YamlParamReader::fromFile(dir + "navigation.yaml"), nav).empty());
+  cotton_rover::perception::BollDetectorConfig det;
+  ASSERT_TRUE(cm::loadParams(cm::YamlParamReader::fromFile(dir + "boll_detector.yaml"), det).empty());
+  cotton_rover::task::HarvestNodeConfig harvest;
+  ASSERT_TRUE(cm::loadParams(cm::YamlParamReader::fromFile(dir + "harvest.yaml"), harvest).empty());
+  cotton_rover::localization::LocalizationParams loc;
+  ASSERT_TRUE(cm::loadParams(cm::YamlParamReader::fromFile(dir + "localization.yaml"), loc).empty());
+  ev::HarvestRunOptions opt;
+  ASSERT_TRUE(cm::loadParams(cm::YamlParamReader::fromFile(dir + "wheel_odometry.yaml"), opt.wheel_odometry).empty());
+  opt.truth_detections = true;
+  opt.timeout = 200.0;
+  opt.keep_log = false;
+  opt.localization = &loc;
+  const auto path = std::make_shared<cotton_rover::control::Path>(ev::harvestPathForScenario(world, nav, 1.2));
+  const ev::ReachEnvelope reach = ev::reachEnvelopeFor(world, harvest.harvest);
+  const ev::HarvestRunResult r = ev::runHarvest(world, nav, path, det.perception, harvest.harvest, reach, opt);
+  ASSERT_TRUE(r.finished) << r.message;
+  EXPECT_TRUE(r.localization);
+  EXPECT_EQ(r.frames_without_pose, 0);
+  ASSERT_GT(r.steering_pose_error.count, 1000u);
+  EXPECT_LT(r.steering_pose_error.mean, 0.05) << "RTK-fixed global filter";
+  EXPECT_GT(r.steering_pose_error.mean, 0.0) << "steered on the estimate, not on the truth";
+  ASSERT_GE(r.picking.reachable, 8);
+  // Tracked where they are: the tracks are matched to the true bolls through the filters' map->odom.
+  EXPECT_LE(r.reach_causes.never_detected, r.picking.reachable / 3);
+  EXPECT_GE(r.picking.picked, r.picking.reachable / 3);
+  EXPECT_EQ(static_cast<int>(r.status.bolls_picked), r.picking.picked) << "the machine's count is the true one";
+  std::printf("EKF in the loop, 0.8 m row: %d of %d reachable picked, %d never tracked; steering pose error mean "
+              "%.3f m, max %.3f m\n", r.picking.picked, r.picking.reachable, r.reach_causes.never_detected,
+              r.steering_pose_error.mean, r.steering_pose_error.max);
 }

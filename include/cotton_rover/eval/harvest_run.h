@@ -7,9 +7,11 @@
 /// controller model (steps + direction, as on the wire).  Figures come from the ground truth: the
 /// paper's picking table (picking_table.h) and its navigation Table 2 (error_stats.h).
 ///
-/// Differences from the ROS stack, stated: the pose for steering and tracking is the true one
-/// (optionally with Gaussian noise; the demo runs the EKF), and detections reach the task a fixed
-/// `detection_latency` after their capture.
+/// Pose for steering and tracking: with HarvestRunOptions::localization the dual EKF runs in the
+/// loop on the simulator's IMUs, encoders and RTK fixes, as on the rover: the navigator steers on
+/// the global filter's map pose, the tracker places bolls with the local filter's odom pose; without
+/// it the simulator's true pose (optionally with Gaussian noise).  Detections reach the task a
+/// fixed `detection_latency` after their capture (the ROS stack's is what the detector takes).
 #include <array>
 #include <cstdint>
 #include <limits>
@@ -22,6 +24,8 @@
 #include "cotton_rover/control/path.h"
 #include "cotton_rover/eval/error_stats.h"
 #include "cotton_rover/eval/picking_table.h"
+#include "cotton_rover/common/wheel_odometry.h"
+#include "cotton_rover/localization/dual_filter.h"
 #include "cotton_rover/sim/picking.h"
 #include "cotton_rover/perception/boll_perception.h"
 #include "cotton_rover/sim/world.h"
@@ -64,7 +68,12 @@ class HarvestRunObserver {
 struct HarvestRunOptions {
   double timeout = 900.0;            ///< simulated time limit [s]
   double detection_latency = 0.1;    ///< capture to task [s] (inference + transport)
-  double pose_noise = 0.0;           ///< std of the pose noise for steering and tracking [m]
+  double pose_noise = 0.0;           ///< std of the pose noise for steering and tracking [m] (true pose only)
+  /// Localisation in the loop (the dual EKF over the simulator's sensors, localization::SimLocalizer):
+  /// steer on the global filter's pose, track in the local filter's odom frame; null = the true pose.
+  const localization::LocalizationParams* localization = nullptr;
+  common::WheelOdometryParams wheel_odometry;  ///< /wheel_odom from the encoders, with `localization`
+  double localization_warmup = 10.0;           ///< longest wait, standing, for the first fused fix [s]
   uint64_t noise_seed = 1;
   bool keep_log = true;              ///< keep the transition log and events
   /// Replace the detector by the renderer's labels (open bolls with visible_fraction >=
@@ -147,6 +156,10 @@ struct HarvestRunResult {
   /// Of motion_boxes, by the distance to the nearest boll open at the start: < 0.02, < 0.05, < 0.10, < 0.20 m, farther.
   std::array<int, 5> motion_error_bins{};
   ReachCauses reach_causes;      ///< why the bolls never reached were not
+  bool localization = false;     ///< steered and tracked on the filters' estimates
+  /// With localization: |steering pose - true base_link| [m] (x, y) over the steps.
+  ErrorStats steering_pose_error;
+  int frames_without_pose = 0;   ///< with localization: frames dropped for want of a finite odom pose
   int transitions = 0;
   std::vector<task::TransitionRecord> log;
   std::vector<task::HarvestEvent> events;
