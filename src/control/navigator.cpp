@@ -25,7 +25,8 @@ Navigator::Navigator(const NavigatorParams& params)
       pursuit_(params.geometry, params.pursuit, params.speed),
       pid_(params.pid),
       creep_(params.creep, params.pid),
-      smoother_(params.geometry, params.pose_smoothing, params.pose_reset_distance) {}
+      smoother_(params.geometry, params.pose_smoothing, params.pose_reset_distance, params.pose_smoothing_distance,
+                params.pose_smoothing_max) {}
 
 std::vector<std::string> Navigator::setPath(std::shared_ptr<const Path> path) {
   if (!path) return {"no path given"};

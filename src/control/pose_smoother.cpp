@@ -8,8 +8,12 @@ namespace cotton_rover {
 namespace control {
 
 PoseSmoother::PoseSmoother(const common::ArticulatedGeometry& geometry, double time_constant,
-                           double reset_distance)
-    : geometry_(geometry), time_constant_(time_constant), reset_distance_(reset_distance) {}
+                           double reset_distance, double distance, double max_time_constant)
+    : geometry_(geometry),
+      time_constant_(time_constant),
+      reset_distance_(reset_distance),
+      distance_(distance),
+      max_time_constant_(std::max(max_time_constant, time_constant)) {}
 
 common::Pose2D PoseSmoother::update(double time, const common::Pose2D& pose, double odometer,
                                     double articulation) {
@@ -45,7 +49,9 @@ common::Pose2D PoseSmoother::update(double time, const common::Pose2D& pose, dou
     pose_ = pose;
     return pose_;
   }
-  const double a = std::min(1.0, dt / time_constant_);
+  double a = dt / time_constant_;
+  if (distance_ > 0.0) a = std::max(dt / max_time_constant_, std::min(a, std::fabs(ds) / distance_));
+  a = std::min(1.0, a);
   pose_.x += a * ex;
   pose_.y += a * ey;
   pose_.yaw = common::wrapAngle(pose_.yaw + a * eyaw);

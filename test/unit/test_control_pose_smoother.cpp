@@ -86,3 +86,33 @@ TEST(PoseSmoother, AJumpOrAGapOrNaNResets) {
   out = s.update(3.1, pose(2.0, 0.0, 0.0), 0.0, 0.0);
   EXPECT_DOUBLE_EQ(out.x, 2.0);  // re-initialised
 }
+
+TEST(PoseSmoother, SlowMotionIsSmoothedPerMetreDriven) {
+  // 1 cm white noise on the pose.  Crawling at 5 cm/s with distance 0.1 m the time constant is
+  // 2 s (0.5 s without it), so the noise that reaches the steering is about half; at 0.4 m/s
+  // (above distance / time_constant = 0.2 m/s) both pull alike; standing, the pull is 1/max.
+  const auto residual = [](double speed, double distance) {
+    cc::PoseSmoother s(cm::ArticulatedGeometry(), 0.5, 0.3, distance, 5.0);
+    std::mt19937 rng(5);
+    std::normal_distribution<double> noise(0.0, 0.01);
+    double sum2 = 0.0;
+    int n = 0;
+    for (int k = 0; k < 4000; ++k) {
+      const double t = 0.02 * k, x = speed * t;
+      const cm::Pose2D out = s.update(t, pose(x + noise(rng), noise(rng), 0.0), x, 0.0);
+      if (k < 500) continue;
+      sum2 += out.y * out.y;
+      ++n;
+    }
+    return std::sqrt(sum2 / n);
+  };
+  EXPECT_LT(residual(0.05, 0.1), 0.6 * residual(0.05, 0.0));
+  EXPECT_NEAR(residual(0.4, 0.1), residual(0.4, 0.0), 1e-12);
+  EXPECT_LT(residual(0.0, 0.1), 0.4 * residual(0.0, 0.0));
+  // Real motion still passes without lag: the encoders carry it.
+  cc::PoseSmoother s(cm::ArticulatedGeometry(), 0.5, 0.3, 0.1, 5.0);
+  for (int k = 0; k <= 200; ++k) {
+    const double t = 0.02 * k, x = 0.05 * t;
+    EXPECT_NEAR(s.update(t, pose(x, 0.0, 0.0), x, 0.0).x, x, 1e-9);
+  }
+}

@@ -54,6 +54,10 @@ struct NavigatorParams {
   /// Complementary filter of the steering pose with the encoders (PoseSmoother) [s]; 0 = off.
   double pose_smoothing = 0.0;
   double pose_reset_distance = 0.3;  ///< a pose this far from the smoothed one replaces it [m]
+  /// Below pose_smoothing_distance / pose_smoothing [m/s] the smoothing's time constant grows to
+  /// pose_smoothing_distance / speed, up to pose_smoothing_max (PoseSmoother) [m]; 0 = off.
+  double pose_smoothing_distance = 0.0;
+  double pose_smoothing_max = 5.0;   ///< the longest time constant, slow or standing [s]
   bool steer_while_creeping = true;  ///< forward creeps run pure pursuit (false: hold the articulation)
   /// Rate-aware steering: a new articulation target only once the drive reports the last one
   /// as its target (NavigatorInput::drive_target), at most `drive_wait_timeout` later.
@@ -80,6 +84,11 @@ struct NavigatorParams {
              "time constant of the steering pose's complementary filter with the encoders; 0 = off");
     v.number("pose_reset_distance", pose_reset_distance, 0.01, 10.0, "m",
              "a pose this far from the smoothed one replaces it");
+    v.number("pose_smoothing_distance", pose_smoothing_distance, 0.0, 10.0, "m",
+             "slower than this / pose_smoothing, the smoothing's time constant is this / speed (the "
+             "pose pulled by 1/this per metre driven), up to pose_smoothing_max; 0 = time only");
+    v.number("pose_smoothing_max", pose_smoothing_max, 0.01, 60.0, "s",
+             "with pose_smoothing_distance: the longest time constant (slow or standing)");
     v.flag("steer_while_creeping", steer_while_creeping,
            "forward creeps steer by pure pursuit; false = hold the last articulation command");
     v.flag("wait_for_drive", wait_for_drive,
