@@ -357,17 +357,16 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
       odom_from_base = localizer->filter().odomToBase();
       map_from_odom = localizer->filter().mapToOdom();
     }
-    std::map<uint32_t, Eigen::Vector3d> open_in_odom;  // with localisation: the truth in the tracker's frame
-    if (localizer) {
-      const Eigen::Isometry3d odom_from_map = map_from_odom.inverse();
-      for (const auto& [id, at] : open_at) open_in_odom[id] = odom_from_map * at;
-    }
-    const std::map<uint32_t, Eigen::Vector3d>& truth_in_odom = localizer ? open_in_odom : open_at;
-
     // Perception on every new frame, with the (optionally noisy) pose of the rover at capture.
     const std::vector<sim::StereoFrame> frames = world.drainCameraFrames();
     frame_results.clear();
     frame_seconds.clear();
+    std::map<uint32_t, Eigen::Vector3d> open_in_odom;  // with localisation: the truth in the tracker's frame
+    if (localizer && !frames.empty()) {
+      const Eigen::Isometry3d odom_from_map = map_from_odom.inverse();
+      for (const auto& [id, at] : open_at) open_in_odom[id] = odom_from_map * at;
+    }
+    const std::map<uint32_t, Eigen::Vector3d>& truth_in_odom = localizer ? open_in_odom : open_at;
     for (const sim::StereoFrame& f : frames) {
       Eigen::Isometry3d odom_from_frame_base = odom_from_base;
       if (!localizer && opt.pose_noise > 0.0)
@@ -438,7 +437,8 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
       ni.pose.y += opt.pose_noise * gauss(rng);
     }
     ni.pose_time = localizer ? pose_time : t;
-    if (localizer) steering_errors.push_back(std::hypot(ni.pose.x - truth.drive.front.x, ni.pose.y - truth.drive.front.y));
+    if (localizer)
+      steering_errors.push_back(std::hypot(ni.pose.x - truth.drive.front.x, ni.pose.y - truth.drive.front.y));
     if (have_drive) {
       ni.speed = drive.speed;
       ni.odometer = nav.encoder.odometer(drive.encoder_left_ticks, drive.encoder_right_ticks);

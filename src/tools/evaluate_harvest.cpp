@@ -300,9 +300,10 @@ int main(int argc, char** argv) {
       }
       r = ev::runHarvest(wk, nav, path, det.perception, harvest.harvest, reach, ok);
       if (recorder) {
+        const std::string detector = opt.truth_detections ? "truth" : det.perception.detector.model_weights;
         std::vector<std::string> fields{"scenario: \"" + scenario + "\"", "seed: " + std::to_string(wk.seed),
-                                        std::string("pose_source: ") + (pose == "filter" ? "global_filter" : "truth"), std::string("detector: \"") +
-                                            (opt.truth_detections ? "truth" : det.perception.detector.model_weights) + "\""};
+                                        std::string("pose_source: ") + (pose == "filter" ? "global_filter" : "truth"),
+                                        "detector: \"" + detector + "\""};
         for (const auto& s : sets) fields.push_back("# --set " + s);
         recorder->finish(r, {scenario, nav_file, det_file, harvest_file}, fields);
         std::printf("evaluate harvest: recorded %ld messages into %s (run directory %s)\n", recorder->messages(),
