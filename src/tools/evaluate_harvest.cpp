@@ -260,14 +260,19 @@ int main(int argc, char** argv) {
   const ev::ReachEnvelope reach = ev::reachEnvelopeFor(world, harvest.harvest);
 
   if (seeds < 1 || seeds > 1000) return usage("--seeds must be 1..1000");
+  const auto& dp = det.perception.detector;
+  char detector_text[600];
+  if (opt.truth_detections)
+    std::snprintf(detector_text, sizeof detector_text, "none (the renderer's truth boxes, visible >= %.1f)",
+                  opt.truth_min_visible);
+  else
+    std::snprintf(detector_text, sizeof detector_text, "%s (confidence %.2f, NMS %.2f, box voting %s)",
+                  dp.model_weights.c_str(), dp.confidence_threshold, dp.nms_threshold,
+                  dp.box_voting_iou > 0.0 ? ("at IoU " + std::to_string(dp.box_voting_iou).substr(0, 4)).c_str()
+                                          : "off");
   std::printf("evaluate harvest: conditions: %s, seeds %d..%d, lock-step; pose for steering and tracking: "
-              "%s; detector: %s (confidence %.2f, NMS %.2f, box voting %s); motion triangulation %s\n",
-              scenario.c_str(), world.seed, world.seed + seeds - 1, pose_text.c_str(),
-              opt.truth_detections ? "none (the renderer's truth boxes)" : det.perception.detector.model_weights.c_str(),
-              det.perception.detector.confidence_threshold, det.perception.detector.nms_threshold,
-              det.perception.detector.box_voting_iou > 0.0
-                  ? ("at IoU " + std::to_string(det.perception.detector.box_voting_iou).substr(0, 4)).c_str()
-                  : "off",
+              "%s; detector: %s; motion triangulation %s\n",
+              scenario.c_str(), world.seed, world.seed + seeds - 1, pose_text.c_str(), detector_text,
               det.perception.motion.enabled ? "on" : "off");
   if (!sets.empty()) {
     std::printf("evaluate harvest: overrides:");
