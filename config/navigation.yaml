@@ -77,7 +77,7 @@ goal_tolerance: 0.15               # FINISHED when the closest point is this clo
 max_cross_track: 1.5               # cross-track error beyond this stops the rover (FAULT) [m], 0.1..20.0, default 1.5
 pose_smoothing: 0.5                # time constant of the steering pose's complementary filter with the encoders (prediction from the odometer and the measured articulation, pulled to each pose); 0 = off [s], 0..10, default 0
 pose_reset_distance: 0.3           # a pose this far from the smoothed one replaces it [m], 0.01..10, default 0.3
-pose_smoothing_distance: 0.1       # slower than this / pose_smoothing the smoothing's time constant is this / speed, up to pose_smoothing_max (the crawl's 5 cm/s: 2 s at 0.1), so the estimate's centimetre errors do not swing the nozzle under a boll; 0 = time only [m], 0..10, default 0
+pose_smoothing_distance: 0.0       # slower than this / pose_smoothing the smoothing's time constant is this / speed, up to pose_smoothing_max (the crawl's 5 cm/s: 2 s at 0.1), so the estimate's centimetre errors do not swing the nozzle under a boll; 0 = time only [m], 0..10, default 0 (0.1: docs/harvest.md, "What the pose costs")
 pose_smoothing_max: 5.0            # with pose_smoothing_distance: the longest time constant, slow or standing [s], 0.01..60, default 5
 steer_while_creeping: true         # forward creeps steer by pure pursuit, as following does; false = hold the last articulation command (drives every creep along the same arc) [bool], default true
 wait_for_drive: true               # rate-aware steering: a new articulation target only once the drive reports the last one as its target (DriveStatus.articulation_target), never faster than the drive takes them [bool], default false
