@@ -1,6 +1,5 @@
 // The whole harvest in lock-step (see harvest_run.h).
 #include "cotton_rover/eval/harvest_run.h"
-#include "cotton_rover/localization/sim_inputs.h"
 
 #include "cotton_rover/control/field_path.h"
 #include "cotton_rover/eval/navigation_run.h"
@@ -282,22 +281,10 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
   std::normal_distribution<double> gauss(0.0, 1.0);
   const double period = 1.0 / nav.update_rate;
   // Localisation in the loop: the filters run from power-up and the rover waits, standing, for the
-  // first fused fix, as the navigation node waits for its pose (navigation_run.cpp does the same).
+  // first fused fix, as the navigation node waits for its pose.
   std::unique_ptr<localization::SimLocalizer> localizer;
-  if (opt.localization) {
-    localizer = std::make_unique<localization::SimLocalizer>(*opt.localization, wp, opt.wheel_odometry);
-    Eigen::Vector3d est;
-    while (!localizer->pose(world.time(), est)) {
-      if (world.time() > opt.localization_warmup)
-        throw std::runtime_error("localisation gave no pose within " + std::to_string(opt.localization_warmup) +
-                                 " s (no fix fused)");
-      localizer->add(world.drainImu(), world.drainGps(), world.drainDriveStatus());
-      world.drainCameraFrames();
-      world.drainManipulatorStatus();
-      world.drainPickEvents();
-      world.advance(period);
-    }
-  }
+  if (opt.localization)
+    localizer = startLocalizer(world, wp, *opt.localization, opt.wheel_odometry, period, opt.localization_warmup);
   common::Pose2D estimate;    // the global filter's last good pose
   double pose_time = world.time();
   std::vector<double> steering_errors;

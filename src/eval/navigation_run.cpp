@@ -1,6 +1,5 @@
 // Controller + simulator in lock-step (see navigation_run.h).
 #include "cotton_rover/eval/navigation_run.h"
-#include "cotton_rover/localization/sim_inputs.h"
 
 #include <algorithm>
 #include <cmath>
@@ -128,6 +127,24 @@ std::vector<std::string> FisheyeOptions::validate() const {
   return errors;
 }
 
+std::unique_ptr<localization::SimLocalizer> startLocalizer(sim::World& world, const sim::WorldParams& world_params,
+                                                           const localization::LocalizationParams& params,
+                                                           const common::WheelOdometryParams& odometry,
+                                                           double period, double warmup) {
+  auto localizer = std::make_unique<localization::SimLocalizer>(params, world_params, odometry);
+  Eigen::Vector3d est;
+  while (!localizer->pose(world.time(), est)) {
+    if (world.time() > warmup)
+      throw std::runtime_error("localisation gave no pose within " + fmt(warmup, 1) + " s (no fix fused)");
+    localizer->add(world.drainImu(), world.drainGps(), world.drainDriveStatus());
+    world.drainCameraFrames();
+    world.drainManipulatorStatus();
+    world.drainPickEvents();
+    world.advance(period);
+  }
+  return localizer;
+}
+
 ErrorStats tableEntry(const std::vector<SegmentStats>& table, const std::string& label) {
   for (const auto& e : table)
     if (e.label == label) return e.stats;
@@ -156,17 +173,9 @@ RunResult runNavigation(const sim::WorldParams& world_params,
   // Localisation in the loop: the filter runs from power-up; the rover waits, standing, for the
   // first fused fix (the rover's navigation node waits for its pose topic the same way).
   std::unique_ptr<localization::SimLocalizer> localizer;
-  if (opt.localization) {
-    localizer = std::make_unique<localization::SimLocalizer>(*opt.localization, world_params, opt.wheel_odometry);
-    Eigen::Vector3d est;
-    while (!localizer->pose(world.time(), est)) {
-      if (world.time() > opt.localization_warmup)
-        throw std::runtime_error("localisation gave no pose within " + fmt(opt.localization_warmup, 1) +
-                                 " s (no fix fused)");
-      localizer->add(world.drainImu(), world.drainGps(), world.drainDriveStatus());
-      world.advance(period);
-    }
-  }
+  if (opt.localization)
+    localizer = startLocalizer(world, world_params, *opt.localization, opt.wheel_odometry, period,
+                               opt.localization_warmup);
   // Fisheye row heading: the view from the true pose, the estimator, the path's row heading.
   std::unique_ptr<sim::FisheyeView> fisheye_view;
   std::unique_ptr<perception::RowHeadingEstimator> row_heading;

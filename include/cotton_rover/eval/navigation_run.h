@@ -31,6 +31,7 @@
 #include "cotton_rover/common/wheel_odometry.h"
 #include "cotton_rover/eval/error_stats.h"
 #include "cotton_rover/localization/dual_filter.h"
+#include "cotton_rover/localization/sim_inputs.h"
 #include "cotton_rover/perception/row_heading.h"
 #include "cotton_rover/sim/fisheye_view.h"
 #include "cotton_rover/sim/world.h"
@@ -153,6 +154,16 @@ struct RunResult {
   std::vector<SegmentStats> table;    ///< segmentTable(samples, path)
   std::vector<TraceRow> trace;
 };
+
+/// Localisation in the loop from power-up: the dual filter over `world`'s sensors
+/// (localization::SimLocalizer), the world advanced by `period` [s] while the rover stands until
+/// the first fused fix, as the navigation node waits for its pose; what else the world produced
+/// meanwhile (frames, manipulator statuses, pick events) is dropped.  Throws std::runtime_error
+/// when no fix is fused within `warmup` [s] of simulated time.
+std::unique_ptr<localization::SimLocalizer> startLocalizer(sim::World& world, const sim::WorldParams& world_params,
+                                                           const localization::LocalizationParams& params,
+                                                           const common::WheelOdometryParams& odometry,
+                                                           double period, double warmup);
 
 /// Run the navigator on `path` in a world built from `world` until FINISHED, FAULT or the
 /// timeout.  Throws std::invalid_argument for invalid parameters or a path the navigator refuses.
