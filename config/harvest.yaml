@@ -39,6 +39,9 @@ crawl_cluster: 0.02                        # crawl: among the bolls within this 
 crawl_fallback_behind: 0.1                 # crawl: a candidate the crawl passed, this far behind the nozzle: stop and creep back to it (stop-and-creep fallback, up to max_creep_back) [m] default 0.1, range [0, 2]
 crawl_retry_in_place: true                 # crawl: a boll not in the hose after its dwell is tried again at once, the rover standing, while it is still at the nozzle (up to max_attempts); false: the verification and the fallback decide default true, one of true | false
 crawl_hose_wait: 0.25                      # crawl: after the dwell, wait at most this for the hose count before trying again (transit time plus the status period) [s] default 0.25, range [0, 2]
+# --- the rover's motion between a frame and the pick
+motion_compensation: false                 # each tick, re-express every candidate's last seen place (kept in odom) in manipulator_link through the local filter's odom->manipulator_link now, so the arm's targets follow the rover's motion across the row and in height (along the row the path progress does it); without the pose inputs the frame's place is used default false, one of true | false
+refresh_target: false                      # the boll being worked on takes its newest place (frames, motion_compensation) every tick until its extension starts; false: the place it had when it was chosen default false, one of true | false
 # --- manipulator moves and the standoff that clears the row
 manipulator_speed: 1.5                     # MOVE_TO belt speed limit (paper: 1.5) [m/s] default 1.5, range [0.05, 1.5]
 manipulator_acceleration: 3.0              # belt acceleration assumed for move-time estimates (nearest-first order) [m/s^2] default 3.0, range [0.1, 20]
@@ -95,4 +98,5 @@ rate: 20.0                                 # tick rate; >= 5 Hz keeps the contro
 auto_start: false                          # start as soon as every input is there (else call ~start) default false, one of true | false
 start_delay: 3.0                           # auto_start: inputs present this long first [s] default 3.0, range [0, 600]
 pose_topic: "/odometry/global"             # nav_msgs/Odometry whose flow means localisation is alive default /odometry/global, one of any non-empty text
+odom_frame: "odom"                         # the local filter's (continuous) frame: motion_compensation looks up odom -> the detections' frame default odom, one of any non-empty text
 wait_for_preflight: false                  # refuse ~start (and auto_start) until the preflight node's preflight/ok is true, answering with its reason; rover.launch sets true (preflight:=false skips it) default false, one of true | false

@@ -29,6 +29,7 @@ struct PendingFrame {
   double deliver = 0.0;
   double stamp = 0.0;
   std::vector<task::BollTarget> bolls;
+  task::ManipulatorPose pose;  ///< odom -> manipulator_link at the capture
 };
 
 void applyNavigation(const task::NavigationRequest& r, control::Navigator& nav,
@@ -390,6 +391,8 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
       if (!fr.ok) continue;
       PendingFrame p;
       p.stamp = stamp;
+      p.pose.valid = true;
+      p.pose.odom_from_manipulator = odom_from_frame_base * base_from_manip;
       p.deliver = stamp + opt.detection_latency;
       const double match = r.reach_causes.match_radius;
       for (const auto& b : fr.bolls) {
@@ -412,6 +415,7 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
     while (!pending.empty() && pending.front().deliver <= t + 1e-9) {
       in.bolls = std::move(pending.front().bolls);
       in.bolls_stamp = pending.front().stamp;
+      in.bolls_pose = pending.front().pose;
       pending.pop_front();
     }
 
@@ -443,6 +447,8 @@ HarvestRunResult runHarvest(const sim::WorldParams& world_params, const control:
     // The task.
     in.now = t;
     in.nav = nav_in;
+    in.pose.odom_from_manipulator = odom_from_base * base_from_manip;  // the node's TF lookup
+    in.pose.valid = in.pose.odom_from_manipulator.matrix().allFinite();
     if (have_manip) {
       in.manip.valid = true;
       in.manip.link_ok = true;

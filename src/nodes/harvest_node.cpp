@@ -4,6 +4,7 @@
 // Subscribes: manipulator/status, navigation/status, drive/status (the drive bridge alive: a
 //   stale or link-down drive stops the harvest even while navigation is IDLE), bolls/detections (tracked bolls in
 //   manipulator_link), <pose_topic> (localisation alive), /estop (std_msgs/Bool, true = stop).
+// TF: <odom_frame> -> the detections' frame at each frame's stamp and now (motion_compensation).
 // Publishes: manipulator/command (every tick: a move once per new action, else the keep-alive
 //   with vacuum / brush), navigation/command (on change), harvest/state (HarvestState),
 //   harvest/structure (StateMachineStructure, latched, with the active state on every change).
@@ -17,6 +18,8 @@
 #include <std_msgs/Bool.h>
 #include <std_srvs/SetBool.h>
 #include <std_srvs/Trigger.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
 
 #include <functional>
 #include <limits>
@@ -25,6 +28,7 @@
 
 #include "cotton_rover/task/harvest_config.h"
 #include "navigation_conversions.h"
+#include "perception_conversions.h"
 #include "ros_params.h"
 #include "task_conversions.h"
 
@@ -38,7 +42,7 @@ namespace {
 class HarvestNode {
  public:
   HarvestNode(ros::NodeHandle& nh, ros::NodeHandle& pnh, const ct::HarvestNodeConfig& cfg)
-      : cfg_(cfg), machine_(cfg.harvest), commander_(cfg.manipulator) {
+      : cfg_(cfg), machine_(cfg.harvest), commander_(cfg.manipulator), tf_listener_(tf_buffer_) {
     manip_cmd_pub_ = nh.advertise<cotton_rover::ManipulatorCommand>("manipulator/command", 10);
     nav_cmd_pub_ = nh.advertise<cotton_rover::NavigationCommand>("navigation/command", 10, true);
     state_pub_ = nh.advertise<cotton_rover::HarvestState>("harvest/state", 10);
@@ -134,6 +138,28 @@ class HarvestNode {
     }
     inputs_.bolls = cotton_rover::nodes::targetsFromMsg(*m);
     inputs_.bolls_stamp = stamp;
+    if (!m->header.frame_id.empty()) bolls_frame_ = m->header.frame_id;
+    inputs_.bolls_pose = lookupPose(m->header.stamp, "the frame's capture");
+  }
+  /// odom -> the detections' frame at `stamp` (0 = the newest); invalid, with a throttled
+  /// warning, when TF does not have it: the task then uses the frames' places as they are.
+  ct::ManipulatorPose lookupPose(const ros::Time& stamp, const char* what) {
+    ct::ManipulatorPose pose;
+    if (!cfg_.harvest.motion_compensation) return pose;
+    try {
+      const geometry_msgs::TransformStamped t = tf_buffer_.lookupTransform(cfg_.odom_frame, bolls_frame_, stamp);
+      if (stamp.isZero() && (ros::Time::now() - t.header.stamp).toSec() > cfg_.harvest.input_timeout) {
+        ROS_WARN_THROTTLE(5.0, "harvest: %s -> %s is %.2f s old: no motion compensation", cfg_.odom_frame.c_str(),
+                          bolls_frame_.c_str(), (ros::Time::now() - t.header.stamp).toSec());
+        return pose;
+      }
+      pose.odom_from_manipulator = cotton_rover::nodes::toIsometry(t);
+      pose.valid = pose.odom_from_manipulator.matrix().allFinite();
+    } catch (const tf2::TransformException& e) {
+      ROS_WARN_THROTTLE(5.0, "harvest: no %s -> %s at %s (%s): no motion compensation", cfg_.odom_frame.c_str(),
+                        bolls_frame_.c_str(), what, e.what());
+    }
+    return pose;
   }
   void onPose(const nav_msgs::Odometry::ConstPtr& m) {
     const auto& p = m->pose.pose.position;
@@ -151,6 +177,7 @@ class HarvestNode {
     inputs_.now = now.toSec();
     inputs_.localization_ok = inputs_.now - last_pose_ <= cfg_.harvest.input_timeout * 2.0;
     inputs_.detection_ok = true;  // a stale frame is judged by the machine (detection_timeout)
+    inputs_.pose = lookupPose(ros::Time(0), "the newest time");
     if (cfg_.auto_start && !auto_started_) autoStart();
 
     const ct::HarvestOutputs out = machine_.update(inputs_);
@@ -189,6 +216,9 @@ class HarvestNode {
   ct::HarvestMachine machine_;
   ct::ManipulatorCommander commander_;
   ct::HarvestInputs inputs_;
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_;
+  std::string bolls_frame_ = "manipulator_link";
   int32_t manip_steps_h_ = 0, manip_steps_v_ = 0;
   bool manip_busy_ = false;
   double last_pose_ = -std::numeric_limits<double>::infinity();

@@ -41,12 +41,15 @@ void PickModel::step(int64_t now_ns, double dt, const Eigen::Vector3d& nozzle, d
       if (b.state == BollState::kOpen) b.state = BollState::kReached;
       if (suction < 0.5) continue;  // touched, but nothing pulls it in
       if (it == engaged_.end()) {
-        engaged_.push_back(Engagement{static_cast<int>(i), 0.0, err, false});
+        engaged_.push_back(Engagement{static_cast<int>(i), 0.0, err, d, false});
         it = engaged_.end() - 1;
       }
       if (it->resolved) continue;
       it->time += dt;
-      it->min_error = std::min(it->min_error, err);
+      if (err < it->min_error) {
+        it->min_error = err;
+        it->min_offset = d;
+      }
     }
   }
   // Resolve engagements that dwelt long enough; drop those the nozzle left.
@@ -63,6 +66,7 @@ void PickModel::step(int64_t now_ns, double dt, const Eigen::Vector3d& nozzle, d
       ev.stamp_ns = now_ns;
       ev.boll_id = b.id;
       ev.alignment_error = e.min_error;
+      ev.offset = e.min_offset;
       ev.probability = pickProbability(params_, e.min_error, b.diameter, b.adhesion, b.attempts, brush, suction);
       ev.success = rng_.bernoulli(ev.probability);
       ++b.attempts;

@@ -108,13 +108,31 @@ const BollRecord* BollMemory::find(uint32_t id) const {
   return nullptr;
 }
 
-FrameUpdate BollMemory::addFrame(const std::vector<BollTarget>& bolls, double stamp) {
+bool targetsFromOdom(const Eigen::Vector3d& odom, const ManipulatorPose& now, const HarvestParams& params, double& h,
+                     double& v) {
+  if (!now.valid || !now.odom_from_manipulator.matrix().allFinite()) return false;
+  const Eigen::Vector3d p = now.odom_from_manipulator.inverse() * odom;
+  if (!p.allFinite()) return false;
+  h = -(p.y() + params.pick_offset[1]);
+  v = p.z() + params.pick_offset[2];
+  return true;
+}
+
+void BollMemory::compensate(const ManipulatorPose& now) {
+  for (BollRecord& r : records_)
+    if (r.status == BollRecord::Status::kCandidate && r.has_odom &&
+        !targetsFromOdom(r.odom, now, params_, r.horizontal, r.vertical))
+      return;  // no pose: nothing changes
+}
+
+FrameUpdate BollMemory::addFrame(const std::vector<BollTarget>& bolls, double stamp, const ManipulatorPose& pose) {
   FrameUpdate out;
   if (!std::isfinite(stamp) || stamp <= last_frame_) return out;
   last_frame_ = stamp;
   reappeared_.clear();
   double s0 = progressAt(stamp);
   if (!std::isfinite(s0)) s0 = 0.0;
+  const bool with_pose = pose.valid && pose.odom_from_manipulator.matrix().allFinite();
   struct Det {
     uint32_t id;
     double along, h, v;
@@ -147,6 +165,8 @@ FrameUpdate BollMemory::addFrame(const std::vector<BollTarget>& bolls, double st
       r->along = along;
       r->horizontal = h;
       r->vertical = v;
+      r->has_odom = with_pose;
+      if (with_pose) r->odom = pose.odom_from_manipulator * b.position;
     }
     if (!r->counted && static_cast<int>(r->times_seen) >= params_.min_times_seen) {
       r->counted = true;

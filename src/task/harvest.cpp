@@ -275,7 +275,7 @@ HarvestOutputs HarvestMachine::update(const HarvestInputs& inputs) {
   // A fresh frame: remember the bolls, settle pending verifications.
   if (std::isfinite(inputs.bolls_stamp) && inputs.bolls_stamp > c.memory.lastFrameStamp() &&
       inputs.bolls_stamp <= c.now + 1.0) {
-    const FrameUpdate u = c.memory.addFrame(inputs.bolls, inputs.bolls_stamp);
+    const FrameUpdate u = c.memory.addFrame(inputs.bolls, inputs.bolls_stamp, inputs.bolls_pose);
     for (uint32_t id : u.detected) {
       ++c.detected;
       const BollRecord* r = c.memory.find(id);
@@ -337,6 +337,15 @@ HarvestOutputs HarvestMachine::update(const HarvestInputs& inputs) {
               "boll " + std::to_string(id) + " out of reach (h " + std::to_string(r->horizontal) +
                   ", v " + std::to_string(r->vertical) + " m)");
     }
+  }
+  // The rover's motion since each boll was seen, and the boll worked on at its newest place.
+  if (c.params.motion_compensation) c.memory.compensate(inputs.pose);
+  if (c.target && !c.target->locked) {
+    const BollRecord* r = c.memory.find(c.target->id);
+    if (c.params.refresh_target && r && r->status == BollRecord::Status::kCandidate)
+      c.target = targetOf(*r);
+    else if (c.params.motion_compensation && c.target->has_odom)
+      targetsFromOdom(c.target->odom, inputs.pose, c.params, c.target->horizontal, c.target->vertical);
   }
   applyCommands();
   // Safety: any fault aborts to FAULT (paused or not).

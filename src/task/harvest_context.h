@@ -23,10 +23,15 @@ inline std::string mm(double metres) {
   return buf;
 }
 
-/// The boll being worked on (copied, so a pruned track cannot pull it away).
+/// The boll being worked on (copied, so a pruned track cannot pull it away).  Until its pick
+/// starts (`locked`) its h and v follow the rover's motion (motion_compensation), or it takes
+/// its record's newest place (refresh_target).
 struct PickTarget {
   uint32_t id = 0;
   double along = 0.0, horizontal = 0.0, vertical = 0.0;
+  bool has_odom = false;
+  Eigen::Vector3d odom = Eigen::Vector3d::Zero();  ///< its place in odom (BollRecord::odom)
+  bool locked = false;  ///< the extension was commanded: the place stays as it was aimed at
 };
 
 struct HarvestContext {
@@ -223,7 +228,9 @@ struct HarvestContext {
   }
 };
 
-inline PickTarget targetOf(const BollRecord& r) { return {r.id, r.along, r.horizontal, r.vertical}; }
+inline PickTarget targetOf(const BollRecord& r) {
+  return {r.id, r.along, r.horizontal, r.vertical, r.has_odom, r.odom, false};
+}
 
 inline std::string bollText(const PickTarget& t, double x) {
   return "boll " + std::to_string(t.id) + " (x " + mm(x) + ", h " + mm(t.horizontal) + ", v " +

@@ -467,6 +467,7 @@ void beginPick(HarvestContext& c) {
   if (!c.target) return;
   c.event(HarvestEvent::kPickStarted, c.target->id,
           "pick started: " + bollText(*c.target, c.target->along - c.progress()));
+  c.target->locked = true;
   c.memory.beginAttempt(c.target->id);
   c.hose_windows.push_back({c.target->id, std::numeric_limits<double>::infinity(), false});
 }

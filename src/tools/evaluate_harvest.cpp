@@ -326,10 +326,12 @@ int main(int argc, char** argv) {
       for (const auto& e : r.events)
         if (e.type != ct::HarvestEvent::kTransition)
           std::printf("  %8.3f  %-10s %s\n", e.stamp, ct::eventTypeName(e.type), e.text.c_str());
-      std::printf("\nsimulator's pick attempts (truth: boll index, result, alignment error, probability):\n");
+      std::printf("\nsimulator's pick attempts (truth: boll index, result, alignment error, probability, boll - "
+                  "nozzle in map x y z):\n");
       for (const auto& pe : r.sim_picks)
-        std::printf("  %8.3f  boll %3u %-8s error %.3f m  p %.2f\n", pe.stamp_ns * 1e-9, pe.boll_id,
-                    pe.success ? "picked" : "failed", pe.alignment_error, pe.probability);
+        std::printf("  %8.3f  boll %3u %-8s error %.3f m  p %.2f  (%+.3f %+.3f %+.3f m)\n", pe.stamp_ns * 1e-9,
+                    pe.boll_id, pe.success ? "picked" : "failed", pe.alignment_error, pe.probability, pe.offset.x(),
+                    pe.offset.y(), pe.offset.z());
     }
     std::printf("\n%s", ev::formatPickingTable(r.picking).c_str());
     std::printf("%s", ev::formatReachCauses(r.reach_causes, r.picking.present).c_str());

@@ -34,6 +34,8 @@ struct HarvestStack::Impl {
     inputs.now = now;
     inputs.localization_ok = now - last_pose <= cfg.harvest.input_timeout * 2.0;
     inputs.detection_ok = true;
+    inputs.pose = poseAt(now, true);
+    ticks_with_pose += inputs.pose.valid;
     if (start_requested) {
       machine.start();
       start_requested = false;
@@ -56,6 +58,25 @@ struct HarvestStack::Impl {
     }
     status = o.status;
     ++ticks;
+  }
+
+  /// odom -> manipulator at `t`: the newest odom pose stamped at or before it (`newest`, as the
+  /// node's lookup of the latest transform, within input_timeout), else the one nearest to it.
+  ct::ManipulatorPose poseAt(double t, bool newest) const {
+    ct::ManipulatorPose p;
+    if (motion.empty()) return p;  // (the task reads it only with motion_compensation)
+    auto it = std::upper_bound(motion.begin(), motion.end(), t,
+                               [](double v, const std::pair<double, Eigen::Isometry3d>& e) { return v < e.first; });
+    if (newest) {
+      if (it == motion.begin() || t - std::prev(it)->first > cfg.harvest.input_timeout) return p;
+      --it;
+    } else {
+      if (it == motion.end() || (it != motion.begin() && t - std::prev(it)->first < it->first - t)) --it;
+      if (std::fabs(it->first - t) > cfg.harvest.input_timeout) return p;
+    }
+    p.odom_from_manipulator = it->second * base_from_manip;
+    p.valid = p.odom_from_manipulator.matrix().allFinite();
+    return p;
   }
 
   void autoStart() {
@@ -84,13 +105,15 @@ struct HarvestStack::Impl {
   OutputBag& out;
   ct::HarvestInputs inputs;
   ct::HarvestStatus status;
+  std::vector<std::pair<double, Eigen::Isometry3d>> motion;  // odom -> base_link
+  Eigen::Isometry3d base_from_manip = Eigen::Isometry3d::Identity();
   int32_t steps_h = 0, steps_v = 0;
   bool busy = false;
   double last_pose = -std::numeric_limits<double>::infinity();
   ct::AutoStartRule auto_start{cfg.start_delay};
   bool started = false, start_requested = false, structure_written = false, clock_set = false;
   long long next = 0;
-  long ticks = 0, events = 0;
+  long ticks = 0, events = 0, ticks_with_pose = 0;
   std::string last_state;
 };
 
@@ -123,6 +146,13 @@ void HarvestStack::addDetections(double t, const cotton_rover::BollDetectionArra
   if (!(stamp > impl_->inputs.bolls_stamp)) return;  // not after the previous frame: ignored
   impl_->inputs.bolls = nodes::targetsFromMsg(m);
   impl_->inputs.bolls_stamp = stamp;
+  impl_->inputs.bolls_pose = impl_->poseAt(stamp, false);
+}
+
+void HarvestStack::setMotion(std::vector<std::pair<double, Eigen::Isometry3d>> odom_from_base,
+                             const Eigen::Isometry3d& base_from_manipulator) {
+  impl_->motion = std::move(odom_from_base);
+  impl_->base_from_manip = base_from_manipulator;
 }
 
 void HarvestStack::addPose(double t) {
@@ -162,6 +192,7 @@ long runHarvest(rosbag::View& view, const std::vector<cotton_rover::BollDetectio
 
 long HarvestStack::ticks() const { return impl_->ticks; }
 long HarvestStack::events() const { return impl_->events; }
+long HarvestStack::ticksWithPose() const { return impl_->ticks_with_pose; }
 
 std::string HarvestStack::summary() const {
   const ct::HarvestStatus& s = impl_->status;

@@ -16,6 +16,7 @@
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 
+#include "../nodes/perception_conversions.h"
 #include "cotton_rover/common/yaml_param_reader.h"
 #include "replay_harvest.h"
 #include "replay_localization.h"
@@ -106,6 +107,35 @@ bool loadConfig(const std::string& file, P& params, std::ostream& err) {
     return false;
   }
   return true;
+}
+
+/// The harvest's motion_compensation inputs from the replayed localisation, as the node looks
+/// them up in TF: odom -> base_link, and the base_link -> detections' frame mount (none: the
+/// harvest runs on the frames' places, as a node without the transform would).
+void setHarvestMotion(const std::vector<geometry_msgs::TransformStamped>& odom_tfs,
+                      const std::vector<localization::StaticTf>& mounts, const std::string& base_frame,
+                      const std::vector<cotton_rover::BollDetectionArray>& detections, HarvestStack& harvest,
+                      std::ostream& err) {
+  if (odom_tfs.empty()) return;
+  std::string frame = "manipulator_link";
+  for (const auto& d : detections)
+    if (!d.header.frame_id.empty()) {
+      frame = d.header.frame_id;
+      break;
+    }
+  const auto mount = std::find_if(mounts.begin(), mounts.end(), [&](const localization::StaticTf& m) {
+    return m.parent == base_frame && m.child == frame;
+  });
+  if (mount == mounts.end()) {
+    err << kProgram << ": no " << base_frame << " -> " << frame
+        << " mount in --static-tf / /tf_static: the harvest replays without motion compensation\n";
+    return;
+  }
+  std::vector<std::pair<double, Eigen::Isometry3d>> poses;
+  poses.reserve(odom_tfs.size());
+  for (const auto& t : odom_tfs) poses.emplace_back(t.header.stamp.toSec(), nodes::toIsometry(t));
+  std::stable_sort(poses.begin(), poses.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  harvest.setMotion(std::move(poses), mount->transform);
 }
 
 }  // namespace
@@ -366,6 +396,7 @@ int runReplay(const std::vector<std::string>& args, std::ostream& out, std::ostr
         std::remove(output.c_str());
         return 1;
       }
+      setHarvestMotion(replayed_tfs, static_tfs, loc_params.base_link_frame, detections, *harvest_stack, err);
       read += runHarvest(*viewOf({"/manipulator/status", "/navigation/status", "/harvest/state"}),
                          detections, pose_stamps, *harvest_stack);
     }
@@ -411,7 +442,8 @@ int runReplay(const std::vector<std::string>& args, std::ostream& out, std::ostr
   }
   if (harvest_stack)
     out << "harvest (open loop, " << harvest_stack->ticks() << " ticks, " << harvest_stack->events()
-        << " events): " << harvest_stack->summary() << "\n";
+        << " events, " << harvest_stack->ticksWithPose() << " ticks with the odom pose for motion_compensation): "
+        << harvest_stack->summary() << "\n";
   return 0;
 }
 

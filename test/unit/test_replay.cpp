@@ -286,6 +286,17 @@ TEST(Replay, HarvestOpenLoopOverASimulatedRunIsDeterministic) {
   ASSERT_EQ(run({input, "--stack", "harvest", "--out", a}, &out, &err), 0) << err;
   std::cout << out;
   EXPECT_NE(out.find("harvest (open loop"), std::string::npos) << out;
+  // motion_compensation: the replayed local filter's odom -> base_link and the bag's
+  // base_link -> manipulator_link mount give the task its pose on (nearly) every tick.
+  {
+    const size_t at = out.find(" ticks, ");
+    const size_t with = out.find(" ticks with the odom pose");
+    ASSERT_NE(with, std::string::npos) << out;
+    const long ticks = std::stol(out.substr(out.find("harvest (open loop, ") + 20));
+    const long posed = std::stol(out.substr(out.rfind(", ", with) + 2));
+    EXPECT_GT(ticks, 80) << out.substr(at);
+    EXPECT_GT(posed, ticks * 8 / 10) << out.substr(at);
+  }
   cotton_rover::HarvestState state;
   long states = 0;
   ASSERT_TRUE(lastOf(a, "/harvest/state", state, &states));

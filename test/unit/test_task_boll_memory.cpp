@@ -80,3 +80,54 @@ TEST(TaskBollMemory, APickedBollSeenAgainUnderANewTrackIsRetried) {
   EXPECT_EQ(m.find(13)->status, BollRecord::Status::kGivenUp);
   EXPECT_TRUE(m.candidates().empty());
 }
+
+namespace {
+cotton_rover::task::ManipulatorPose poseAt(double x, double y, double yaw) {
+  cotton_rover::task::ManipulatorPose p;
+  p.valid = true;
+  p.odom_from_manipulator = Eigen::Translation3d(x, y, 0.0) * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ());
+  return p;
+}
+}  // namespace
+
+TEST(TaskBollMemory, MotionCompensationMovesTheTargetsWithTheRoverAcrossTheRow) {
+  BollMemory m(memoryParams());
+  m.addProgress(0.0, 0.0);
+  // Seen 0.4 m ahead, 0.30 m deep, 0.6 m high, from a manipulator at the odom origin.
+  m.addFrame({at(7, 0.40, 0.0, 0.30, 0.6)}, 0.1, poseAt(0.0, 0.0, 0.0));
+  m.addFrame({at(7, 0.40, 0.0, 0.30, 0.6)}, 0.2, poseAt(0.0, 0.0, 0.0));
+  const BollRecord* r = m.find(7);
+  ASSERT_NE(r, nullptr);
+  ASSERT_TRUE(r->has_odom);
+  // The rover drives 0.4 m and drifts 2 cm to the left (towards the boll's side is -y): the
+  // nozzle must reach 2 cm further; along stays the row coordinate.
+  m.addProgress(8.0, 0.4);
+  m.addFrame({}, 8.0, poseAt(0.4, 0.02, 0.0));  // stereo lost it under the camera
+  m.compensate(poseAt(0.4, 0.02, 0.0));
+  EXPECT_NEAR(r->horizontal, 0.32, 1e-9);
+  EXPECT_NEAR(r->vertical, 0.6, 1e-9);
+  EXPECT_NEAR(m.relativeX(*r), 0.0, 1e-9);
+  // Turned 2 degrees to the right at the same place: h is the boll's place seen from the turned
+  // manipulator.
+  m.compensate(poseAt(0.4, 0.0, -0.035));
+  const Eigen::Vector3d expect =
+      (Eigen::Translation3d(0.4, 0.0, 0.0) * Eigen::AngleAxisd(-0.035, Eigen::Vector3d::UnitZ())).inverse() *
+      Eigen::Vector3d(0.4, -0.30, 0.6);
+  EXPECT_NEAR(r->horizontal, -expect.y(), 1e-9);
+  // No pose (a TF lookup failed): the targets stay as they were; a frame without a pose drops the
+  // odom place, so its own place is used until a frame with a pose.
+  const double h = r->horizontal;
+  m.compensate({});
+  EXPECT_EQ(r->horizontal, h);
+  m.addFrame({at(7, 0.40, 0.4, 0.25, 0.6)}, 8.1);
+  EXPECT_FALSE(r->has_odom);
+  m.compensate(poseAt(0.4, 0.05, 0.0));
+  EXPECT_NEAR(r->horizontal, 0.25, 1e-9);
+  // A boll being verified keeps the place it was picked at.
+  m.addFrame({at(7, 0.40, 0.4, 0.25, 0.6)}, 8.2, poseAt(0.4, 0.0, 0.0));
+  m.countAttempt(7);
+  m.startVerification(7, 8.25);
+  m.compensate(poseAt(0.4, 0.05, 0.0));
+  EXPECT_NE(r->status, BollRecord::Status::kCandidate);
+  EXPECT_NEAR(r->horizontal, 0.25, 1e-9);
+}

@@ -59,6 +59,8 @@ struct FakeWorldParams {
   double engage_time = 0.5;     ///< engaged this long with suction = picked [s]
   double vacuum_tau = 0.5;      ///< [s]
   double hose_transit = 0.15;   ///< a picked boll reaches the hose sensor this much later [s]
+  double blind = 0.0;           ///< bolls with |x| below this are not placed (stereo's gap under the camera) [m]
+  double drift_per_metre = 0.0; ///< the rover moves this far away from the row (+y) per metre driven [m/m]
 };
 
 class FakeWorld {
@@ -86,6 +88,7 @@ class FakeWorld {
   bool drive_status_on = true;  ///< false: the drive bridge is dead (no drive/status)
   bool drive_ok = true;         ///< false: drive link down or a drive fault
   bool camera_on = true;
+  bool pose_on = true;  ///< odom -> manipulator_link inputs (the node's TF lookups)
   bool detection_ok = true, localization_ok = true;
   std::vector<FakeBoll> bolls;
   std::vector<NavigationRequest> nav_log;
@@ -133,7 +136,9 @@ class FakeWorld {
     while (!flight_.empty() && flight_.front().first + p_.frame_latency <= t + 1e-9) {
       delivered_stamp_ = flight_.front().first;
       delivered_ = flight_.front().second;
+      delivered_s_ = flight_s_.front();
       flight_.pop_front();
+      flight_s_.pop_front();
     }
     if (manip_status_on) manip_stamp_ = t;
     if (drive_status_on) drive_stamp_ = t;
@@ -168,6 +173,10 @@ class FakeWorld {
     in.nav.stamp = nav_stamp_;
     in.bolls = delivered_;
     in.bolls_stamp = delivered_stamp_;
+    if (pose_on) {
+      in.pose = poseAt(s);
+      in.bolls_pose = poseAt(delivered_s_);
+    }
     in.localization_ok = localization_ok;
     in.detection_ok = detection_ok;
     in.drive.valid = true;
@@ -182,8 +191,16 @@ class FakeWorld {
     return true;
   }
   const FakeWorldParams& params() const { return p_; }
+  /// The rover's offset across the row after `progress` [m].
+  double lateral(double progress) const { return p_.drift_per_metre * progress; }
 
  private:
+  cotton_rover::task::ManipulatorPose poseAt(double progress) const {
+    cotton_rover::task::ManipulatorPose pose;
+    pose.valid = true;
+    pose.odom_from_manipulator = Eigen::Translation3d(progress, lateral(progress), 0.0);
+    return pose;
+  }
   void applyNavCommands() {
     while (!nav_queue_.empty() && nav_queue_.front().first <= t + 1e-9) {
       navCommand(nav_queue_.front().second);
@@ -274,7 +291,7 @@ class FakeWorld {
     // picking
     for (auto& b : bolls) {
       if (b.picked) continue;
-      const double dx = b.s - s, dy = b.h - h, dz = b.v - v;
+      const double dx = b.s - s, dy = b.h + lateral(s) - h, dz = b.v - v;
       const bool within = std::sqrt(dx * dx + dy * dy + dz * dz) <= p_.capture;
       if (within && suction >= 0.5) b.dwell += dt;
       else b.dwell = 0.0;
@@ -293,22 +310,25 @@ class FakeWorld {
       const bool ghost = b.picked && b.ghost_after > 0.0 && stamp >= b.picked_at + b.ghost_after;
       if (b.picked && !ghost) continue;
       const double x = b.s - s;
-      if (std::fabs(x) > p_.view) continue;
+      if (std::fabs(x) > p_.view || std::fabs(x) < p_.blind) continue;
       ++b.seen;
       // Deterministic jitter from the id and the frame count.
       const double k = std::sin(12.9898 * b.id + 78.233 * b.seen);
       BollTarget d;
       d.id = b.id;
-      d.position = Eigen::Vector3d(x + p_.noise * k, -b.h - p_.noise * k, b.v + p_.noise * k);
+      d.position = Eigen::Vector3d(x + p_.noise * k, -(b.h + lateral(s)) - p_.noise * k, b.v + p_.noise * k);
       d.times_seen = b.seen;
       frame.push_back(d);
     }
     flight_.emplace_back(stamp, frame);
+    flight_s_.push_back(s);
   }
 
   FakeWorldParams p_;
   double next_capture_ = 0.0;
   std::deque<std::pair<double, std::vector<BollTarget>>> flight_;
+  std::deque<double> flight_s_;  ///< progress at each capture in flight
+  double delivered_s_ = 0.0;
   std::deque<std::pair<double, NavigationRequest>> nav_queue_;
   std::vector<BollTarget> delivered_;
   double delivered_stamp_ = -1e9;

@@ -234,3 +234,44 @@ TEST(TaskHarvestLoop, AFaultWithAResumeInFlightStillPausesTheRover) {
   EXPECT_EQ(loop.world.nav, NavState::kPaused);
   EXPECT_NEAR(loop.world.speed, 0.0, 1e-6);
 }
+
+// The rover drifts across the row (an estimate the path follower chases) after stereo last
+// placed a boll (its gap under the camera): with motion_compensation the crawl's extension aims
+// at where the boll is from the nozzle now and picks it at once; without, it aims at the place
+// of the last frame, 10 cm off, and the nozzle never engages.
+TEST(TaskHarvestLoop, CrawlAimsAtTheBollsPlaceNowWhileTheRoverDriftsAcrossTheRow) {
+  FakeWorldParams wp;
+  wp.blind = 0.5;             // last placed 0.5 m before the nozzle
+  wp.drift_per_metre = 0.2;   // 10 cm across the row over those 0.5 m
+  for (const bool compensate : {true, false}) {
+    HarvestParams hp;
+    hp.mode = "crawl";
+    hp.motion_compensation = compensate;
+    Loop loop(hp, wp);
+    loop.world.bolls = {boll(1, 1.2, 0.30, 0.60)};
+    loop.startHarvest();
+    bool started = false;
+    double aimed = 0.0, needed = 0.0;
+    ASSERT_TRUE(loop.runUntil(
+        [&] {
+          for (const auto& e : loop.last.events)
+            if (e.type == cotton_rover::task::HarvestEvent::kPickStarted && !started) {
+              started = true;
+              aimed = loop.last.manip.horizontal;
+              needed = 0.30 + loop.world.lateral(1.2);  // where the nozzle meets it as it passes
+            }
+          return started;
+        },
+        30.0));
+    if (compensate) {
+      EXPECT_NEAR(aimed, needed, 0.01);
+      ASSERT_TRUE(loop.runUntil([&] { return loop.last.status.bolls_picked >= 1; }, 10.0));
+      EXPECT_EQ(loop.last.status.bolls_picked, 1u);
+      EXPECT_EQ(loop.world.picks.size(), 1u);
+    } else {
+      EXPECT_GT(needed - aimed, 0.08) << "aimed at the last frame's place";
+      loop.runUntil([&] { return false; }, 3.0);
+      EXPECT_TRUE(loop.world.picks.empty()) << "the nozzle stayed out of reach of the boll";
+    }
+  }
+}

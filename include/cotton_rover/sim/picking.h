@@ -60,6 +60,7 @@ struct PickEvent {
   uint32_t boll_id = 0;
   bool success = false;
   double alignment_error = 0.0;  ///< [m]
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();  ///< boll centre - nozzle at that error, map [m]
   double probability = 0.0;
   BollState result = BollState::kReached;
 };
@@ -81,6 +82,7 @@ class PickModel {
     int boll = -1;
     double time = 0.0;
     double min_error = 1e9;
+    Eigen::Vector3d min_offset = Eigen::Vector3d::Zero();
     bool resolved = false;  // attempt made; a retry needs the nozzle to leave and come back
   };
   PickParams params_;

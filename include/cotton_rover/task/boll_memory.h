@@ -48,8 +48,15 @@ struct BollRecord {
   bool counted = false;        ///< counted in bolls_detected
   bool reach_reported = false; ///< "out of reach" event sent
   bool hose_evidence = false;  ///< a boll passed the hose during the current attempt on it
+  bool has_odom = false;       ///< `odom` holds the last seen place (the frame had a pose)
+  Eigen::Vector3d odom = Eigen::Vector3d::Zero();  ///< last seen place in odom, before pick_offset [m]
 };
 const char* bollStatusName(BollRecord::Status s);
+
+/// The nozzle targets (h, v) of a place kept in odom, seen from the manipulator at `now`
+/// (pick_offset added); false (h, v untouched) without a valid, finite pose.
+bool targetsFromOdom(const Eigen::Vector3d& odom, const ManipulatorPose& now, const HarvestParams& params, double& h,
+                     double& v);
 
 /// Verification results of one frame.
 struct FrameUpdate {
@@ -88,8 +95,13 @@ class BollMemory {
   /// fall in it or none is as old as t0 (the history does not cover the window).
   double progressSpan(double t0, double t1) const;
 
-  /// Integrate a fresh frame (stamp newer than the last; otherwise ignored).
-  FrameUpdate addFrame(const std::vector<BollTarget>& bolls, double stamp);
+  /// Integrate a fresh frame (stamp newer than the last; otherwise ignored).  With a valid
+  /// `pose` (odom -> manipulator_link at the capture) each boll's place is also kept in odom.
+  FrameUpdate addFrame(const std::vector<BollTarget>& bolls, double stamp, const ManipulatorPose& pose = {});
+  /// Motion compensation: the candidates kept in odom get the nozzle targets (h, v) of their
+  /// place seen from the manipulator `now`; their along stays the row coordinate.  Nothing
+  /// happens without a valid, finite pose.
+  void compensate(const ManipulatorPose& now);
   double lastFrameStamp() const { return last_frame_; }
 
   BollRecord* find(uint32_t id);

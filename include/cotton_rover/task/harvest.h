@@ -22,6 +22,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "cotton_rover/common/params.h"
 #include "cotton_rover/task/state_machine.h"
@@ -65,6 +66,9 @@ struct HarvestParams {
   double crawl_fallback_behind = 0.10;  ///< a passed candidate this far behind: stop and creep back [m]
   bool crawl_retry_in_place = true;   ///< no hose count after a crawl's dwell: stop and try again at once
   double crawl_hose_wait = 0.25;      ///< after the dwell, wait this long for the hose count [s]
+  // Rover motion between a frame and the pick
+  bool motion_compensation = false;   ///< re-express each boll's last seen place in the manipulator frame now (odom)
+  bool refresh_target = false;        ///< the boll worked on follows its newest place until the extension starts
   // Manipulator
   double manipulator_speed = 1.5;     ///< MOVE_TO speed limit [m/s]
   double manipulator_acceleration = 3.0;  ///< assumed belt acceleration (move-time estimates) [m/s^2]
@@ -179,6 +183,14 @@ struct HarvestParams {
     v.number("crawl_hose_wait", crawl_hose_wait, 0.0, 2.0, "s",
              "crawl: after the dwell, wait at most this for the hose count before trying again (transit time "
              "plus the status period)");
+    v.flag("motion_compensation", motion_compensation,
+           "each tick, re-express every candidate's last seen place (kept in odom) in manipulator_link through "
+           "the local filter's odom->manipulator_link now, so the arm's targets follow the rover's motion across "
+           "the row and in height between a frame and the pick (along the row the path progress does it); needs "
+           "the pose inputs, without them the frame's place is used");
+    v.flag("refresh_target", refresh_target,
+           "the boll being worked on takes its newest place (frames, motion_compensation) every tick until its "
+           "extension starts; false: the place it had when it was chosen");
     v.number("crawl_fallback_behind", crawl_fallback_behind, 0.0, 2.0, "m",
              "crawl: a candidate the crawl passed, this far behind the nozzle: stop and creep back to it "
              "(stop-and-creep fallback, up to max_creep_back)");
@@ -321,8 +333,6 @@ struct BollTarget {
   uint32_t times_seen = 0;
 };
 
-/// Everything update() reads.  `bolls` is the newest frame (repeat it until a newer one
-/// arrives: a frame counts once, by its stamp).
 /// cotton_rover/DriveStatus, as much as the task needs: the drive bridge alive and its link up.
 /// Navigation faults on a silent drive only while it is active; the harvest checks it itself, so
 /// that a drive bridge dying while navigation is IDLE (the arm picking at a standstill) stops
@@ -333,6 +343,15 @@ struct DriveInput {
   bool ok = false;  ///< link up and no drive fault but the watchdog's
 };
 
+/// odom -> manipulator_link: the local filter's (continuous) pose and the fixed mount.
+struct ManipulatorPose {
+  bool valid = false;
+  Eigen::Isometry3d odom_from_manipulator = Eigen::Isometry3d::Identity();
+};
+
+/// Everything update() reads.  `bolls` is the newest frame (repeat it until a newer one
+/// arrives: a frame counts once, by its stamp), `bolls_pose` the pose at its capture; `pose` is
+/// the pose now (motion_compensation; invalid = the frames' places are used as they are).
 struct HarvestInputs {
   double now = 0.0;  ///< [s]
   ManipulatorInput manip;
@@ -340,6 +359,8 @@ struct HarvestInputs {
   DriveInput drive;
   std::vector<BollTarget> bolls;
   double bolls_stamp = -std::numeric_limits<double>::infinity();  ///< frame capture time [s]
+  ManipulatorPose bolls_pose;  ///< odom -> manipulator_link at bolls_stamp
+  ManipulatorPose pose;        ///< odom -> manipulator_link now
   bool localization_ok = true;
   bool detection_ok = true;
 };
