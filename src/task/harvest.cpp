@@ -51,6 +51,10 @@ std::vector<std::string> HarvestParams::validate() const {
   if (crawl_min_speed > crawl_dwell_speed)
     errors.push_back("crawl_min_speed = " + std::to_string(crawl_min_speed) +
                      " must not exceed crawl_dwell_speed = " + std::to_string(crawl_dwell_speed));
+  if (retarget_distance > 0.0 && retarget_distance <= position_tolerance)
+    errors.push_back("retarget_distance = " + std::to_string(retarget_distance) +
+                     " must be 0 (off) or exceed position_tolerance = " + std::to_string(position_tolerance) +
+                     " (a status from before a re-aim could otherwise pass for its arrival)");
   if (pick_timeout <= dwell_time)
     errors.push_back("pick_timeout = " + std::to_string(pick_timeout) + " must exceed dwell_time");
   return errors;

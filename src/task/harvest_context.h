@@ -297,6 +297,16 @@ void engagePick(HarvestContext& c);
 /// closes, nothing is verified.
 void endPick(HarvestContext& c, bool verify = true);
 
+/// retarget_distance (with motion_compensation): during the extension and the dwell the aimed
+/// boll's place in odom is re-expressed through the pose now; when it is more than
+/// retarget_distance from the arm's goal in h or v, c.target takes it and a MOVE_TO follows,
+/// only from an arm standing at its last goal (armIdle: never composed with a move in flight).
+/// True if one was sent.
+bool retarget(HarvestContext& c);
+/// retarget(); how far the re-aim moved the arm's goal [m] (0: none was sent).  The dwells start
+/// over after one beyond engage_distance: the nozzle was not on the boll.
+double retargetOff(HarvestContext& c);
+
 /// CRAWL (mode crawl): pick the bolls as they pass the nozzle while the rover moves;
 /// harvest_crawl.cpp.
 std::unique_ptr<State<HarvestContext>> makeCrawlState(const HarvestParams& params);

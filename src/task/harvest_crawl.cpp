@@ -290,6 +290,7 @@ class CrawlState : public State<HarvestContext> {
 
   Opt extend(HarvestContext& c, double now) {
     const HarvestParams& p = c.params;
+    retarget(c);
     const double dh = c.in.manip.horizontal - c.target->horizontal;
     const double dv = c.in.manip.vertical - c.target->vertical;
     const double x = relX(c);
@@ -312,6 +313,7 @@ class CrawlState : public State<HarvestContext> {
 
   Opt dwell(HarvestContext& c, double now) {
     const HarvestParams& p = c.params;
+    if (retargetOff(c) > p.engage_distance) phase_since_ = now;  // the nozzle was off the boll: dwell anew
     const double x = relX(c);
     const bool built = std::isfinite(c.vacuum_on_since) && now - c.vacuum_on_since >= p.vacuum_build_time;
     if (x < -p.engage_distance) {  // gone past the nozzle

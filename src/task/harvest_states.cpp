@@ -356,8 +356,9 @@ class ExtendState : public ArmMoveState {
     ArmMoveState::onEnter(c, now);
   }
   Opt tick(HarvestContext& c, double) override {
-    const bool done = arrived(c);
+    bool done = arrived(c);
     if (!path_.lastIssued()) return std::nullopt;  // an earlier move is still finishing
+    if (retarget(c)) done = false;
     if (!c.target || !c.arm_move_pending) return done ? Opt(Outcome("reached", "nozzle at the target")) : std::nullopt;
     const double dh = c.in.manip.horizontal - c.target->horizontal;
     const double dv = c.in.manip.vertical - c.target->vertical;
@@ -386,6 +387,7 @@ class DwellState : public HState {
   Opt tick(HarvestContext& c, double now) override {
     const HarvestParams& p = c.params;
     c.moveDone();  // the extension may still be finishing
+    if (retargetOff(c) > p.engage_distance) since_ = now;  // the nozzle was off the boll: dwell anew
     if (now - since_ < p.dwell_time) return std::nullopt;
     if (!std::isfinite(c.vacuum_on_since) || now - c.vacuum_on_since < p.vacuum_build_time)
       return std::nullopt;
@@ -470,6 +472,31 @@ void beginPick(HarvestContext& c) {
   c.target->locked = true;
   c.memory.beginAttempt(c.target->id);
   c.hose_windows.push_back({c.target->id, std::numeric_limits<double>::infinity(), false});
+}
+
+double retargetOff(HarvestContext& c) {
+  const double h = c.arm_target_h, v = c.arm_target_v;
+  if (!retarget(c)) return 0.0;
+  return std::hypot(c.arm_target_h - h, c.arm_target_v - v);
+}
+
+bool retarget(HarvestContext& c) {
+  const HarvestParams& p = c.params;
+  if (!p.motion_compensation || !(p.retarget_distance > 0.0) || !c.target || !c.target->has_odom) return false;
+  // Only from an arm that stands at its last goal, as a status newer than that command shows
+  // (armIdle): the controller's moves are relative, and a move composed with one still in
+  // flight, or on its way over the link, would be off by that move if either were lost or the
+  // status had not seen it yet.  retarget_distance > position_tolerance, so a status from
+  // before the last re-aim cannot pass for its arrival.
+  if (!c.armIdle()) return false;
+  double h = 0.0, v = 0.0;
+  if (!targetsFromOdom(c.target->odom, c.in.pose, p, h, v)) return false;
+  if (std::fabs(h - c.arm_target_h) <= p.retarget_distance && std::fabs(v - c.arm_target_v) <= p.retarget_distance)
+    return false;
+  c.target->horizontal = h;
+  c.target->vertical = v;
+  c.moveTo(h, v);
+  return true;
 }
 
 void engagePick(HarvestContext& c) {

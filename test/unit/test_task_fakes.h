@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "cotton_rover/task/harvest.h"
+#include "cotton_rover/task/manipulator_commander.h"
 
 namespace task_fakes {
 
@@ -61,6 +62,11 @@ struct FakeWorldParams {
   double hose_transit = 0.15;   ///< a picked boll reaches the hose sensor this much later [s]
   double blind = 0.0;           ///< bolls with |x| below this are not placed (stereo's gap under the camera) [m]
   double drift_per_metre = 0.0; ///< the rover moves this far away from the row (+y) per metre driven [m/m]
+  /// > 0: the node's chain as on the rover: each MOVE_TO goes through a ManipulatorCommander
+  /// (steps relative to the reported position, or to its last goal while the status says busy)
+  /// and reaches the controller, which adds it to its target, this much later, while the
+  /// status still shows the arm as it was [s]
+  double arm_latency = 0.0;
 };
 
 class FakeWorld {
@@ -89,6 +95,7 @@ class FakeWorld {
   bool drive_ok = true;         ///< false: drive link down or a drive fault
   bool camera_on = true;
   bool pose_on = true;  ///< odom -> manipulator_link inputs (the node's TF lookups)
+  double sway = 0.0;    ///< the front half's offset away from the row (+y) now, on top of the drift [m]
   bool detection_ok = true, localization_ok = true;
   std::vector<FakeBoll> bolls;
   std::vector<NavigationRequest> nav_log;
@@ -103,6 +110,14 @@ class FakeWorld {
     const ManipulatorRequest& m = out.manip;
     vacuum = m.vacuum;
     brush = m.brush;
+    if (m.sequence != last_seq && m.action == ManipulatorRequest::kMoveTo && p_.arm_latency > 0.0) {
+      last_seq = m.sequence;
+      manip_log.push_back(m);
+      const HarvestInputs status = inputs();  // what the node last heard from the controller
+      const auto c = commander_.command(m, static_cast<int32_t>(std::lround(h * kSteps)),
+                                        static_cast<int32_t>(std::lround(v * kSteps)), status.manip.busy);
+      if (c.action == cotton_rover::task::ManipulatorCommandOut::kMove) arm_queue_.emplace_back(t + p_.arm_latency, c);
+    }
     if (m.sequence != last_seq) {
       last_seq = m.sequence;
       manip_log.push_back(m);
@@ -125,6 +140,15 @@ class FakeWorld {
 
   void advance() {
     applyNavCommands();
+    while (!arm_queue_.empty() && arm_queue_.front().first <= t + 1e-9) {  // the controller adds the move
+      const auto& c = arm_queue_.front().second;
+      if (homed && !arm_frozen) {
+        th += c.horizontal_direction * static_cast<double>(c.horizontal_steps) / kSteps;
+        tv += c.vertical_direction * static_cast<double>(c.vertical_steps) / kSteps;
+        axis_max = c.max_speed > 0.0 ? std::min(c.max_speed, p_.axis_speed) : 0.5;
+      }
+      arm_queue_.pop_front();
+    }
     const double dt = p_.dt / p_.substeps;
     for (int i = 0; i < p_.substeps; ++i) stepPhysics(dt);
     t += p_.dt;
@@ -137,8 +161,10 @@ class FakeWorld {
       delivered_stamp_ = flight_.front().first;
       delivered_ = flight_.front().second;
       delivered_s_ = flight_s_.front();
+      delivered_lat_ = flight_lat_.front();
       flight_.pop_front();
       flight_s_.pop_front();
+      flight_lat_.pop_front();
     }
     if (manip_status_on) manip_stamp_ = t;
     if (drive_status_on) drive_stamp_ = t;
@@ -174,8 +200,8 @@ class FakeWorld {
     in.bolls = delivered_;
     in.bolls_stamp = delivered_stamp_;
     if (pose_on) {
-      in.pose = poseAt(s);
-      in.bolls_pose = poseAt(delivered_s_);
+      in.pose = poseAt(s, lateral(s));
+      in.bolls_pose = poseAt(delivered_s_, delivered_lat_);
     }
     in.localization_ok = localization_ok;
     in.detection_ok = detection_ok;
@@ -191,14 +217,14 @@ class FakeWorld {
     return true;
   }
   const FakeWorldParams& params() const { return p_; }
-  /// The rover's offset across the row after `progress` [m].
-  double lateral(double progress) const { return p_.drift_per_metre * progress; }
+  /// The rover's offset across the row after `progress`, with the sway now [m].
+  double lateral(double progress) const { return p_.drift_per_metre * progress + sway; }
 
  private:
-  cotton_rover::task::ManipulatorPose poseAt(double progress) const {
+  cotton_rover::task::ManipulatorPose poseAt(double progress, double offset) const {
     cotton_rover::task::ManipulatorPose pose;
     pose.valid = true;
-    pose.odom_from_manipulator = Eigen::Translation3d(progress, lateral(progress), 0.0);
+    pose.odom_from_manipulator = Eigen::Translation3d(progress, offset, 0.0);
     return pose;
   }
   void applyNavCommands() {
@@ -322,12 +348,18 @@ class FakeWorld {
     }
     flight_.emplace_back(stamp, frame);
     flight_s_.push_back(s);
+    flight_lat_.push_back(lateral(s));
   }
 
+  static constexpr double kSteps = 400.0 / (20 * 0.003);  ///< ManipulatorAxes' default steps per metre
   FakeWorldParams p_;
+  cotton_rover::task::ManipulatorCommander commander_{cotton_rover::task::ManipulatorAxes()};
+  std::deque<std::pair<double, cotton_rover::task::ManipulatorCommandOut>> arm_queue_;
   double next_capture_ = 0.0;
   std::deque<std::pair<double, std::vector<BollTarget>>> flight_;
   std::deque<double> flight_s_;  ///< progress at each capture in flight
+  std::deque<double> flight_lat_;  ///< the offset across the row at each capture in flight
+  double delivered_lat_ = 0.0;
   double delivered_s_ = 0.0;
   std::deque<std::pair<double, NavigationRequest>> nav_queue_;
   std::vector<BollTarget> delivered_;

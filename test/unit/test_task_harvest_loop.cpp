@@ -275,3 +275,89 @@ TEST(TaskHarvestLoop, CrawlAimsAtTheBollsPlaceNowWhileTheRoverDriftsAcrossTheRow
     }
   }
 }
+
+// The front half swings 10 cm away from the row just as the extension starts (the articulation
+// chasing the estimate's jitter): with retarget_distance the arm follows the boll's place in odom
+// through the pose now and picks it on that attempt, standing (stop) or crawling; without, the
+// nozzle goes to where the boll was and stays out of its capture.
+TEST(TaskHarvestLoop, RetargetFollowsTheBollWhileTheFrontHalfSwingsDuringThePick) {
+  for (const std::string mode : {"crawl", "stop"}) {
+    for (const bool follow : {true, false}) {
+      SCOPED_TRACE(mode + (follow ? ", retarget" : ", no retarget"));
+      HarvestParams hp;
+      hp.mode = mode;
+      hp.motion_compensation = true;
+      hp.retarget_distance = follow ? 0.006 : 0.0;
+      Loop loop(hp, FakeWorldParams());
+      loop.world.bolls = {boll(1, 1.2, 0.30, 0.60)};
+      loop.startHarvest();
+      double started = -1.0;
+      size_t commands = 0;
+      ASSERT_TRUE(loop.runUntil(
+          [&] {
+            for (const auto& e : loop.last.events)
+              if (e.type == cotton_rover::task::HarvestEvent::kPickStarted && started < 0.0) {
+                started = loop.world.t;
+                commands = loop.world.manip_log.size();
+                loop.world.sway = 0.10;
+              }
+            return started >= 0.0;
+          },
+          30.0));
+      loop.runUntil([&] { return !loop.world.picks.empty(); }, 1.5);
+      bool followed = false;  // a MOVE_TO onto the boll's place after the swing, before the retract
+      for (size_t k = commands; k < loop.world.manip_log.size(); ++k) {
+        const auto& m = loop.world.manip_log[k];
+        if (m.action != ManipulatorRequest::kMoveTo) continue;
+        if (m.horizontal < 0.29) break;  // backing off: a later attempt may aim anew
+        if (std::fabs(m.horizontal - (0.30 + 0.10)) < 0.01) followed = true;
+      }
+      if (follow) {
+        EXPECT_TRUE(followed);
+        ASSERT_EQ(loop.world.picks.size(), 1u) << "picked on the attempt the swing began in";
+        EXPECT_LT(loop.world.picks[0].second - started, 1.5);
+      } else {
+        EXPECT_FALSE(followed);
+        EXPECT_TRUE(loop.world.picks.empty()) << "the nozzle stayed where the boll had been";
+      }
+    }
+  }
+}
+
+// As on the rover: the controller hears a move 60 ms after it is sent, the status meanwhile
+// still shows the arm standing, and moves are relative (ManipulatorCommander).  The re-aim after
+// the swing must wait for a status that shows the extension running, or the commander counts it
+// from the old position and the controller's target ends up off by the whole extension.
+TEST(TaskHarvestLoop, RetargetComposesWithTheMoveInFlightThroughTheCommander) {
+  for (const std::string mode : {"crawl", "stop"}) {
+    SCOPED_TRACE(mode);
+    HarvestParams hp;
+    hp.mode = mode;
+    hp.motion_compensation = true;
+    hp.retarget_distance = 0.006;
+    FakeWorldParams wp;
+    wp.arm_latency = 0.06;
+    Loop loop(hp, wp);
+    loop.world.bolls = {boll(1, 1.2, 0.30, 0.60)};
+    loop.startHarvest();
+    double started = -1.0;
+    ASSERT_TRUE(loop.runUntil(
+        [&] {
+          for (const auto& e : loop.last.events)
+            if (e.type == cotton_rover::task::HarvestEvent::kPickStarted && started < 0.0) {
+              started = loop.world.t;
+              loop.world.sway = 0.10;
+            }
+          return started >= 0.0;
+        },
+        30.0));
+    double deepest_goal = 0.0;  // the controller's target while the nozzle is out
+    ASSERT_TRUE(loop.runUntil(
+        [&] {
+          deepest_goal = std::max(deepest_goal, loop.world.th);
+          return !loop.world.picks.empty();
+        },
+        1.5));
+    EXPECT_NEAR(deepest_goal, 0.30 + 0.10, 0.01) << "the controller's target is where the task aimed";
+  }
+}

@@ -69,6 +69,7 @@ struct HarvestParams {
   // Rover motion between a frame and the pick
   bool motion_compensation = false;   ///< re-express each boll's last seen place in the manipulator frame now (odom)
   bool refresh_target = false;        ///< the boll worked on follows its newest place until the extension starts
+  double retarget_distance = 0.0;     ///< motion_compensation: re-aim the arm during extension and dwell beyond this [m]; 0 = off, else > position_tolerance
   // Manipulator
   double manipulator_speed = 1.5;     ///< MOVE_TO speed limit [m/s]
   double manipulator_acceleration = 3.0;  ///< assumed belt acceleration (move-time estimates) [m/s^2]
@@ -191,6 +192,11 @@ struct HarvestParams {
     v.flag("refresh_target", refresh_target,
            "the boll being worked on takes its newest place (frames, motion_compensation) every tick until its "
            "extension starts; false: the place it had when it was chosen");
+    v.number("retarget_distance", retarget_distance, 0.0, 0.1, "m",
+             "with motion_compensation, during the extension and the dwell the arm follows the aimed boll's place "
+             "re-expressed through the pose now: a new MOVE_TO whenever it is this far from the arm's goal in h or v, "
+             "issued once the arm stands at its last goal; 0 = off (the arm holds the place it was sent to), else above "
+             "position_tolerance");
     v.number("crawl_fallback_behind", crawl_fallback_behind, 0.0, 2.0, "m",
              "crawl: a candidate the crawl passed, this far behind the nozzle: stop and creep back to it "
              "(stop-and-creep fallback, up to max_creep_back)");
