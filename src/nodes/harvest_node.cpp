@@ -4,7 +4,8 @@
 // Subscribes: manipulator/status, navigation/status, drive/status (the drive bridge alive: a
 //   stale or link-down drive stops the harvest even while navigation is IDLE), bolls/detections (tracked bolls in
 //   manipulator_link), <pose_topic> (localisation alive), /estop (std_msgs/Bool, true = stop).
-// TF: <odom_frame> -> the detections' frame at each frame's stamp and now (motion_compensation).
+// TF: <odom_frame> -> the detections' frame at each frame's stamp and now (motion_compensation,
+// retarget_distance).
 // Publishes: manipulator/command (every tick: a move once per new action, else the keep-alive
 //   with vacuum / brush), navigation/command (on change), harvest/state (HarvestState),
 //   harvest/structure (StateMachineStructure, latched, with the active state on every change).
@@ -145,7 +146,7 @@ class HarvestNode {
   /// warning, when TF does not have it: the task then uses the frames' places as they are.
   ct::ManipulatorPose lookupPose(const ros::Time& stamp, const char* what) {
     ct::ManipulatorPose pose;
-    if (!cfg_.harvest.motion_compensation) return pose;
+    if (!cfg_.harvest.usesPose()) return pose;
     try {
       const geometry_msgs::TransformStamped t = tf_buffer_.lookupTransform(cfg_.odom_frame, bolls_frame_, stamp);
       if (stamp.isZero() && (ros::Time::now() - t.header.stamp).toSec() > cfg_.harvest.input_timeout) {

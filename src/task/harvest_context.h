@@ -297,7 +297,7 @@ void engagePick(HarvestContext& c);
 /// closes, nothing is verified.
 void endPick(HarvestContext& c, bool verify = true);
 
-/// retarget_distance (with motion_compensation): during the extension and the dwell the aimed
+/// retarget_distance (> 0, the pose inputs there): during the extension and the dwell the aimed
 /// boll's place in odom is re-expressed through the pose now; when it is more than
 /// retarget_distance from the arm's goal in h or v, c.target takes it and a MOVE_TO follows,
 /// only from an arm standing at its last goal (armIdle: never composed with a move in flight).

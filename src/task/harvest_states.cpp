@@ -482,7 +482,7 @@ double retargetOff(HarvestContext& c) {
 
 bool retarget(HarvestContext& c) {
   const HarvestParams& p = c.params;
-  if (!p.motion_compensation || !(p.retarget_distance > 0.0) || !c.target || !c.target->has_odom) return false;
+  if (!(p.retarget_distance > 0.0) || !c.target || !c.target->has_odom) return false;
   // Only from an arm that stands at its last goal, as a status newer than that command shows
   // (armIdle): the controller's moves are relative, and a move composed with one still in
   // flight, or on its way over the link, would be off by that move if either were lost or the

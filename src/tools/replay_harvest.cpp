@@ -64,7 +64,7 @@ struct HarvestStack::Impl {
   /// node's lookup of the latest transform, within input_timeout), else the one nearest to it.
   ct::ManipulatorPose poseAt(double t, bool newest) const {
     ct::ManipulatorPose p;
-    if (motion.empty()) return p;  // (the task reads it only with motion_compensation)
+    if (motion.empty()) return p;  // (the task reads it only with motion_compensation or retarget_distance)
     auto it = std::upper_bound(motion.begin(), motion.end(), t,
                                [](double v, const std::pair<double, Eigen::Isometry3d>& e) { return v < e.first; });
     if (newest) {

@@ -109,9 +109,10 @@ bool loadConfig(const std::string& file, P& params, std::ostream& err) {
   return true;
 }
 
-/// The harvest's motion_compensation inputs from the replayed localisation, as the node looks
-/// them up in TF: odom -> base_link, and the base_link -> detections' frame mount (none: the
-/// harvest runs on the frames' places, as a node without the transform would).
+/// The harvest's pose inputs (motion_compensation, retarget_distance) from the replayed
+/// localisation, as the node looks them up in TF: odom -> base_link, and the base_link ->
+/// detections' frame mount (none: the harvest runs on the frames' places, as a node without the
+/// transform would).
 void setHarvestMotion(const std::vector<geometry_msgs::TransformStamped>& odom_tfs,
                       const std::vector<localization::StaticTf>& mounts, const std::string& base_frame,
                       const std::vector<cotton_rover::BollDetectionArray>& detections, HarvestStack& harvest,
@@ -442,7 +443,8 @@ int runReplay(const std::vector<std::string>& args, std::ostream& out, std::ostr
   }
   if (harvest_stack)
     out << "harvest (open loop, " << harvest_stack->ticks() << " ticks, " << harvest_stack->events()
-        << " events, " << harvest_stack->ticksWithPose() << " ticks with the odom pose for motion_compensation): "
+        << " events, " << harvest_stack->ticksWithPose()
+        << " ticks with the odom pose for motion_compensation / retarget_distance): "
         << harvest_stack->summary() << "\n";
   return 0;
 }

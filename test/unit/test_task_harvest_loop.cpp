@@ -277,8 +277,8 @@ TEST(TaskHarvestLoop, CrawlAimsAtTheBollsPlaceNowWhileTheRoverDriftsAcrossTheRow
 }
 
 // The front half swings 10 cm away from the row just as the extension starts (the articulation
-// chasing the estimate's jitter): with retarget_distance the arm follows the boll's place in odom
-// through the pose now and picks it on that attempt, standing (stop) or crawling; without, the
+// chasing the estimate's jitter): with retarget_distance (motion_compensation off) the arm follows
+// the boll's place in odom through the pose now and picks it on that attempt, standing (stop) or crawling; without, the
 // nozzle goes to where the boll was and stays out of its capture.
 TEST(TaskHarvestLoop, RetargetFollowsTheBollWhileTheFrontHalfSwingsDuringThePick) {
   for (const std::string mode : {"crawl", "stop"}) {
@@ -286,7 +286,7 @@ TEST(TaskHarvestLoop, RetargetFollowsTheBollWhileTheFrontHalfSwingsDuringThePick
       SCOPED_TRACE(mode + (follow ? ", retarget" : ", no retarget"));
       HarvestParams hp;
       hp.mode = mode;
-      hp.motion_compensation = true;
+      hp.motion_compensation = false;  // the re-aim stands alone (as shipped)
       hp.retarget_distance = follow ? 0.006 : 0.0;
       Loop loop(hp, FakeWorldParams());
       loop.world.bolls = {boll(1, 1.2, 0.30, 0.60)};
@@ -333,7 +333,7 @@ TEST(TaskHarvestLoop, RetargetComposesWithTheMoveInFlightThroughTheCommander) {
     SCOPED_TRACE(mode);
     HarvestParams hp;
     hp.mode = mode;
-    hp.motion_compensation = true;
+    hp.motion_compensation = false;  // the re-aim stands alone (as shipped)
     hp.retarget_distance = 0.006;
     FakeWorldParams wp;
     wp.arm_latency = 0.06;

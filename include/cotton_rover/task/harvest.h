@@ -69,7 +69,7 @@ struct HarvestParams {
   // Rover motion between a frame and the pick
   bool motion_compensation = false;   ///< re-express each boll's last seen place in the manipulator frame now (odom)
   bool refresh_target = false;        ///< the boll worked on follows its newest place until the extension starts
-  double retarget_distance = 0.0;     ///< motion_compensation: re-aim the arm during extension and dwell beyond this [m]; 0 = off, else > position_tolerance
+  double retarget_distance = 0.0;     ///< re-aim the arm during extension and dwell beyond this [m]; 0 = off
   // Manipulator
   double manipulator_speed = 1.5;     ///< MOVE_TO speed limit [m/s]
   double manipulator_acceleration = 3.0;  ///< assumed belt acceleration (move-time estimates) [m/s^2]
@@ -193,10 +193,10 @@ struct HarvestParams {
            "the boll being worked on takes its newest place (frames, motion_compensation) every tick until its "
            "extension starts; false: the place it had when it was chosen");
     v.number("retarget_distance", retarget_distance, 0.0, 0.1, "m",
-             "with motion_compensation, during the extension and the dwell the arm follows the aimed boll's place "
-             "re-expressed through the pose now: a new MOVE_TO whenever it is this far from the arm's goal in h or v, "
-             "issued once the arm stands at its last goal; 0 = off (the arm holds the place it was sent to), else above "
-             "position_tolerance");
+             "during the extension and the dwell the arm follows the aimed boll's place in odom seen through the "
+             "pose now: a new MOVE_TO whenever it is this far from the arm's goal in h or v, issued once the arm "
+             "stands at its last goal (needs the pose inputs); 0 = off, the arm holds the place it was sent to; "
+             "else above position_tolerance");
     v.number("crawl_fallback_behind", crawl_fallback_behind, 0.0, 2.0, "m",
              "crawl: a candidate the crawl passed, this far behind the nozzle: stop and creep back to it "
              "(stop-and-creep fallback, up to max_creep_back)");
@@ -284,6 +284,8 @@ struct HarvestParams {
   }
   /// Ranges plus the cross-field rules (vertical_min < vertical_max, approach <= max_creep).
   std::vector<std::string> validate() const;
+  /// The task reads the odom -> manipulator_link inputs (HarvestInputs::pose, bolls_pose).
+  bool usesPose() const { return motion_compensation || retarget_distance > 0.0; }
 };
 
 /// Navigation states; values match cotton_rover/NavigationStatus (and control::NavState, which
