@@ -16,6 +16,25 @@ constexpr double kForgetAfter = 30.0;        // [s] unseen candidates are droppe
 double rowDistance(double a1, double h1, double v1, double a2, double h2, double v2) {
   return std::sqrt((a1 - a2) * (a1 - a2) + (h1 - h2) * (h1 - h2) + (v1 - v2) * (v1 - v2));
 }
+
+/// The nozzle targets of a place in manipulator_link (pick_offset added).
+void nozzleTargets(const Eigen::Vector3d& in_manip, const HarvestParams& params, double& h, double& v) {
+  h = -(in_manip.y() + params.pick_offset[1]);
+  v = in_manip.z() + params.pick_offset[2];
+}
+
+/// The nozzle targets of a place in odom through manipulator_link <- odom; false if not finite.
+bool targetsIn(const Eigen::Isometry3d& manip_from_odom, const Eigen::Vector3d& odom, const HarvestParams& params,
+               double& h, double& v) {
+  const Eigen::Vector3d p = manip_from_odom * odom;
+  if (!p.allFinite()) return false;
+  nozzleTargets(p, params, h, v);
+  return true;
+}
+
+bool validPose(const ManipulatorPose& pose) {
+  return pose.valid && pose.odom_from_manipulator.matrix().allFinite();
+}
 }  // namespace
 
 const char* bollStatusName(BollRecord::Status s) {
@@ -110,19 +129,16 @@ const BollRecord* BollMemory::find(uint32_t id) const {
 
 bool targetsFromOdom(const Eigen::Vector3d& odom, const ManipulatorPose& now, const HarvestParams& params, double& h,
                      double& v) {
-  if (!now.valid || !now.odom_from_manipulator.matrix().allFinite()) return false;
-  const Eigen::Vector3d p = now.odom_from_manipulator.inverse() * odom;
-  if (!p.allFinite()) return false;
-  h = -(p.y() + params.pick_offset[1]);
-  v = p.z() + params.pick_offset[2];
-  return true;
+  return validPose(now) && targetsIn(now.odom_from_manipulator.inverse(), odom, params, h, v);
 }
 
 void BollMemory::compensate(const ManipulatorPose& now) {
+  if (!validPose(now)) return;  // no pose: nothing changes
+  const Eigen::Isometry3d manip_from_odom = now.odom_from_manipulator.inverse();
   for (BollRecord& r : records_)
     if (r.status == BollRecord::Status::kCandidate && r.has_odom &&
-        !targetsFromOdom(r.odom, now, params_, r.horizontal, r.vertical))
-      return;  // no pose: nothing changes
+        !targetsIn(manip_from_odom, r.odom, params_, r.horizontal, r.vertical))
+      return;
 }
 
 FrameUpdate BollMemory::addFrame(const std::vector<BollTarget>& bolls, double stamp, const ManipulatorPose& pose) {
@@ -132,7 +148,7 @@ FrameUpdate BollMemory::addFrame(const std::vector<BollTarget>& bolls, double st
   reappeared_.clear();
   double s0 = progressAt(stamp);
   if (!std::isfinite(s0)) s0 = 0.0;
-  const bool with_pose = pose.valid && pose.odom_from_manipulator.matrix().allFinite();
+  const bool with_pose = validPose(pose);
   struct Det {
     uint32_t id;
     double along, h, v;
@@ -145,8 +161,8 @@ FrameUpdate BollMemory::addFrame(const std::vector<BollTarget>& bolls, double st
       continue;
     }
     const double along = b.position.x() + params_.pick_offset[0] + s0;
-    const double h = -(b.position.y() + params_.pick_offset[1]);
-    const double v = b.position.z() + params_.pick_offset[2];
+    double h = 0.0, v = 0.0;
+    nozzleTargets(b.position, params_, h, v);
     dets.push_back({b.id, along, h, v});
     BollRecord* r = find(b.id);
     // A new track may be a lost boll re-found; a settled boll's own track seen again is left as
