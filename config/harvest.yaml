@@ -99,5 +99,5 @@ rate: 20.0                                 # tick rate; >= 5 Hz keeps the contro
 auto_start: false                          # start as soon as every input is there (else call ~start) default false, one of true | false
 start_delay: 3.0                           # auto_start: inputs present this long first [s] default 3.0, range [0, 600]
 pose_topic: "/odometry/global"             # nav_msgs/Odometry whose flow means localisation is alive default /odometry/global, one of any non-empty text
-odom_frame: "odom"                         # the local filter's (continuous) frame: motion_compensation looks up odom -> the detections' frame default odom, one of any non-empty text
+odom_frame: "odom"                         # the local filter's (continuous) frame: motion_compensation and retarget_distance look up odom -> the detections' frame default odom, one of any non-empty text
 wait_for_preflight: false                  # refuse ~start (and auto_start) until the preflight node's preflight/ok is true, answering with its reason; rover.launch sets true (preflight:=false skips it) default false, one of true | false

@@ -150,14 +150,14 @@ class HarvestNode {
     try {
       const geometry_msgs::TransformStamped t = tf_buffer_.lookupTransform(cfg_.odom_frame, bolls_frame_, stamp);
       if (stamp.isZero() && (ros::Time::now() - t.header.stamp).toSec() > cfg_.harvest.input_timeout) {
-        ROS_WARN_THROTTLE(5.0, "harvest: %s -> %s is %.2f s old: no motion compensation", cfg_.odom_frame.c_str(),
+        ROS_WARN_THROTTLE(5.0, "harvest: %s -> %s is %.2f s old: no motion compensation or re-aim", cfg_.odom_frame.c_str(),
                           bolls_frame_.c_str(), (ros::Time::now() - t.header.stamp).toSec());
         return pose;
       }
       pose.odom_from_manipulator = cotton_rover::nodes::toIsometry(t);
       pose.valid = pose.odom_from_manipulator.matrix().allFinite();
     } catch (const tf2::TransformException& e) {
-      ROS_WARN_THROTTLE(5.0, "harvest: no %s -> %s at %s (%s): no motion compensation", cfg_.odom_frame.c_str(),
+      ROS_WARN_THROTTLE(5.0, "harvest: no %s -> %s at %s (%s): no motion compensation or re-aim", cfg_.odom_frame.c_str(),
                         bolls_frame_.c_str(), what, e.what());
     }
     return pose;

@@ -40,14 +40,15 @@ class HarvestStack {
   void addDetections(double t, const cotton_rover::BollDetectionArray& m);
   void addPose(double t);
   void addRecordedState(double t, const cotton_rover::HarvestState& m);
-  /// motion_compensation's poses, as the node looks them up in TF: the replayed local filter's
-  /// odom -> base_link (stamp order) and the fixed base_link -> detections' frame mount.
+  /// The poses motion_compensation and retarget_distance read, as the node looks them up in TF:
+  /// the replayed local filter's odom -> base_link (stamp order) and the fixed base_link ->
+  /// detections' frame mount.
   void setMotion(std::vector<std::pair<double, Eigen::Isometry3d>> odom_from_base,
                  const Eigen::Isometry3d& base_from_manipulator);
 
   long ticks() const;
   long events() const;
-  /// Ticks that had the odom pose for motion_compensation.
+  /// Ticks that had the odom pose (motion_compensation, retarget_distance).
   long ticksWithPose() const;
   /// One line: state, counts (detected, attempted, picked, failed, dropped, uncertain).
   std::string summary() const;

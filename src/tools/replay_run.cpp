@@ -129,7 +129,7 @@ void setHarvestMotion(const std::vector<geometry_msgs::TransformStamped>& odom_t
   });
   if (mount == mounts.end()) {
     err << kProgram << ": no " << base_frame << " -> " << frame
-        << " mount in --static-tf / /tf_static: the harvest replays without motion compensation\n";
+        << " mount in --static-tf / /tf_static: the harvest replays without motion compensation or re-aim\n";
     return;
   }
   std::vector<std::pair<double, Eigen::Isometry3d>> poses;

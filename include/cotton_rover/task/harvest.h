@@ -359,7 +359,8 @@ struct ManipulatorPose {
 
 /// Everything update() reads.  `bolls` is the newest frame (repeat it until a newer one
 /// arrives: a frame counts once, by its stamp), `bolls_pose` the pose at its capture; `pose` is
-/// the pose now (motion_compensation; invalid = the frames' places are used as they are).
+/// the pose now (motion_compensation, retarget_distance; invalid = the frames' places are used as
+/// they are).
 struct HarvestInputs {
   double now = 0.0;  ///< [s]
   ManipulatorInput manip;

@@ -20,7 +20,7 @@ struct HarvestNodeConfig {
   bool auto_start = false;     ///< start harvesting as soon as every input is there
   double start_delay = 3.0;    ///< auto_start: inputs present this long first (filters settle) [s]
   std::string pose_topic = "/odometry/global";  ///< localisation health: this must flow
-  std::string odom_frame = "odom";  ///< the local filter's frame: motion_compensation's TF lookups
+  std::string odom_frame = "odom";  ///< the local filter's frame: the pose inputs' TF lookups
   bool wait_for_preflight = false;  ///< refuse ~start until preflight/ok is true (rover.launch)
 
   template <class V>
@@ -32,7 +32,8 @@ struct HarvestNodeConfig {
     v.number("start_delay", start_delay, 0.0, 600.0, "s", "auto_start: inputs present this long first");
     v.text("pose_topic", pose_topic, {}, "nav_msgs/Odometry whose flow means localisation is alive");
     v.text("odom_frame", odom_frame, {},
-           "the local filter's (continuous) frame: motion_compensation looks up odom -> the detections' frame");
+           "the local filter's (continuous) frame: motion_compensation and retarget_distance look up odom -> "
+           "the detections' frame");
     v.flag("wait_for_preflight", wait_for_preflight, "refuse to start until preflight/ok is true");
   }
   /// Ranges plus HarvestParams' cross-field rules.
